@@ -1,0 +1,311 @@
+"""The Gough-Stewart family: 6-UPS / 6-SPS platforms, including the 6-3 and 3-3 geometries.
+
+Thesis sec. 1.1 (the reference spatial robot). The platform pose is ``(p, R)``;
+leg ``i`` joins ``a_i`` (base frame) to ``p + R b_i`` and its length ``l_i`` is
+the actuated joint. The inverse kinematic Jacobian maps the platform twist
+``t = [v, omega]`` at the platform reference point to the leg rates,
+``l_dot = J t`` with row ``i`` equal to ``[g_i, (R b_i) x g_i]`` and ``g_i`` the
+unit leg vector (the Plucker coordinates of the leg line, reduced to the
+platform reference point).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field, model_validator
+from scipy.optimize import brentq
+
+from parakin.geometry.pose import Pose, TaskSpace
+from parakin.geometry.rotations import so3_exp
+from parakin.model import registry
+from parakin.model.poses import parse_pose
+from parakin.model.schema import JointLimits, Point3, PoseSpec, RobotFile, Stroke, angle_or_inf, points_array
+from parakin.robots.protocols import ForwardKinematics, InverseKinematics
+from parakin.robots.sps_legs import SPSLegRobot, leg_geometry
+
+FloatArray = NDArray[np.float64]
+
+
+class GoughStewartFile(RobotFile):
+    """Schema of a ``gough-stewart`` robot file.
+
+    Only ``name``, ``architecture``, ``base_points`` and ``platform_points`` are
+    required. Defaults: no stroke limits, no joint cone limits, ``leg_radius``
+    0 (legs are lines), ``home`` = identity orientation at the height where the
+    mean leg length is mid-stroke (or, without strokes, at a height equal to the
+    mean base radius), ``characteristic_length`` = the platform radius (mean
+    distance of the platform joints from the platform origin).
+    """
+
+    architecture: Literal["gough-stewart"]
+    base_points: Annotated[list[Point3], Field(min_length=6, max_length=6)]
+    platform_points: Annotated[list[Point3], Field(min_length=6, max_length=6)]
+    stroke: Stroke | Annotated[list[Stroke], Field(min_length=6, max_length=6)] | None = None
+    joint_limits: JointLimits = JointLimits()
+    leg_radius: float = Field(default=0.0, ge=0.0)
+    home: PoseSpec | None = None
+    characteristic_length: float | None = Field(default=None, gt=0.0)
+    reference_leg_lengths: Annotated[list[float], Field(min_length=6, max_length=6)] | None = None
+
+    @model_validator(mode="after")
+    def _home_is_se3(self) -> "GoughStewartFile":
+        if self.home is not None and self.home.position is None:
+            raise ValueError("home: a Gough-Stewart home pose needs a 'position'")
+        return self
+
+
+def stroke_arrays(stroke: Stroke | list[Stroke] | None, n: int, scale: float) -> tuple[FloatArray, FloatArray]:
+    """Per-leg stroke limits in SI (no stroke -> [0, inf))."""
+    if stroke is None:
+        return np.zeros(n), np.full(n, np.inf)
+    strokes = stroke if isinstance(stroke, list) else [stroke] * n
+    return np.array([s.min for s in strokes]) * scale, np.array([s.max for s in strokes]) * scale
+
+
+def default_home_height(base: FloatArray, platform: FloatArray, lo: FloatArray, hi: FloatArray) -> float:
+    """Height of the identity-orientation home pose: mean leg length at mid-stroke."""
+    planar_gap = np.linalg.norm((platform - base)[:, :2], axis=1)
+    dz = platform[:, 2] - base[:, 2]
+    if np.all(np.isfinite(hi)):
+        target = float(np.mean((lo + hi) / 2))
+
+        def mean_length(z: float) -> float:
+            return float(np.mean(np.hypot(planar_gap, z + dz))) - target
+
+        top = target + float(np.max(np.abs(dz))) + 1.0
+        if mean_length(0.0) < 0.0 < mean_length(top):
+            return float(brentq(mean_length, 0.0, top, xtol=1e-14))
+    return float(np.mean(np.linalg.norm(base[:, :2], axis=1)))
+
+
+def geometry_class(base: FloatArray, platform: FloatArray, tol: float) -> str:
+    """``"6-6"``, ``"6-3"``, ``"3-6"`` or ``"3-3"`` by the number of distinct joint centres."""
+
+    def distinct(points: FloatArray) -> int:
+        kept: list[FloatArray] = []
+        for p in points:
+            if all(np.linalg.norm(p - k) > tol for k in kept):
+                kept.append(p)
+        return len(kept)
+
+    return f"{distinct(base)}-{distinct(platform)}"
+
+
+@dataclass(frozen=True, eq=False)
+class GoughStewart(SPSLegRobot):
+    """A 6-UPS / 6-SPS Gough-Stewart platform (general 6-6, 6-3 and 3-3 geometries)."""
+
+    task_space = TaskSpace.SE3
+
+    @property
+    def geometry(self) -> str:
+        return geometry_class(self.base_points, self.platform_points, 1e-9 * self.characteristic_length)
+
+    def describe(self) -> dict[str, Any]:
+        out = super().describe()
+        out["geometry"] = self.geometry
+        out.update(self.source)
+        return out
+
+    def inverse_jacobian(self, pose: Pose, ik: InverseKinematics | None = None) -> FloatArray:
+        """Rows ``[g_i, (R b_i) x g_i]``: ``l_dot = J [v, omega]``, shape (..., 6, 6).
+
+        Pass the pose's ``ik`` to reuse its leg vectors.
+        """
+        unit, rotated = self._legs(pose, ik)
+        return np.concatenate([unit, np.cross(rotated, unit)], axis=-1)
+
+    def static_forces(self, pose: Pose, wrench: FloatArray) -> FloatArray:
+        """Actuator forces ``tau`` that balance an external wrench ``w = [f, m]`` on the platform.
+
+        ``tau_i`` is the force leg ``i`` exerts on the platform along ``g_i``
+        (positive pushes the platform away from the base); ``m`` is taken about the
+        platform reference point. Equilibrium: ``sum_i tau_i [g_i, (R b_i) x g_i] + w = 0``,
+        i.e. ``J^T tau = -w`` (the transpose of the velocity map, by virtual work).
+        """
+        jac = self.inverse_jacobian(pose)
+        return -np.linalg.solve(np.swapaxes(jac, -1, -2), np.asarray(wrench, dtype=float)[..., None])[..., 0]
+
+    def forward_kinematics(
+        self, joints: NDArray, guess: Pose | None = None, *, tol: float = 1e-12, max_iter: int = 50
+    ) -> ForwardKinematics:
+        """Damped Newton (Levenberg-Marquardt) from a guess, batched over leading axes of ``joints``.
+
+        Solves ``min_(p, R) ||l(p, R) - joints||^2`` with steps ``[v, omega]`` from
+        ``(J_h^T J_h + mu I) d = -J_h^T r`` in homogenised variables
+        (``omega`` scaled by the characteristic length), ``p += v``,
+        ``R = exp(omega) R``; ``mu`` shrinks on success and grows on failure, per
+        pose. Converged when the max leg-length error is below
+        ``tol * characteristic_length``.
+        """
+        joints = np.asarray(joints, dtype=float)
+        if joints.shape[-1:] != (6,):
+            raise ValueError(f"joints must have shape (..., 6), got {joints.shape}")
+        guess = guess or self.home
+        shape = joints.shape[:-1]
+        position = np.broadcast_to(guess.position, shape + (3,)).copy()
+        rotation = np.broadcast_to(guess.rotation, shape + (3, 3)).copy()
+        if shape == ():
+            fast = _newton_single(self, joints, position, rotation, tol, max_iter)
+            if fast is not None:
+                return fast
+        return _levenberg_marquardt(self, joints, position, rotation, tol, max_iter, translate=True)
+
+
+def _rodrigues(w: FloatArray) -> FloatArray:
+    """exp([w]x) for one small rotation vector (the single-pose fast path; see so3_exp)."""
+    t2 = w @ w
+    if t2 < 1e-16:
+        a, b = 1.0 - t2 / 6.0, 0.5 - t2 / 24.0
+    else:
+        t = np.sqrt(t2)
+        a, b = np.sin(t) / t, (1.0 - np.cos(t)) / t2
+    k = np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+    return np.eye(3) + a * k + b * (k @ k)
+
+
+def _newton_single(
+    robot: "GoughStewart", target: FloatArray, position: FloatArray, rotation: FloatArray, tol: float, max_iter: int
+) -> ForwardKinematics | None:
+    """Undamped Newton for one pose with few numpy calls (FK latency).
+
+    Returns None (so the caller falls back to the damped batched solver) when a
+    step does not decrease the residual or the Jacobian is singular.
+    """
+    base_t = robot.base_points.T
+    plat_t = robot.platform_points.T
+    jac = np.empty((6, 6))
+    threshold = tol * robot.characteristic_length
+    previous = np.inf
+    for iteration in range(max_iter + 1):
+        rb = rotation @ plat_t
+        w = rb + position[:, None] - base_t
+        lengths = np.sqrt((w * w).sum(axis=0))
+        residual = lengths - target
+        err = np.abs(residual).max()
+        if err <= threshold:
+            pose = Pose(position, rotation)
+            return ForwardKinematics(pose, np.bool_(True), np.float64(err), np.int_(iteration))
+        if not err < previous or iteration == max_iter:
+            return None
+        previous = err
+        g = w / lengths
+        jac[:, :3] = g.T
+        jac[:, 3] = rb[1] * g[2] - rb[2] * g[1]
+        jac[:, 4] = rb[2] * g[0] - rb[0] * g[2]
+        jac[:, 5] = rb[0] * g[1] - rb[1] * g[0]
+        try:
+            step = np.linalg.solve(jac, -residual)
+        except np.linalg.LinAlgError:
+            return None
+        position = position + step[:3]
+        rotation = _rodrigues(step[3:]) @ rotation
+    return None
+
+
+def _levenberg_marquardt(
+    robot: SPSLegRobot,
+    target: FloatArray,
+    position: FloatArray,
+    rotation: FloatArray,
+    tol: float,
+    max_iter: int,
+    translate: bool,
+) -> ForwardKinematics:
+    """Batched LM on leg lengths; shared by the 6-dof and the spherical robot (``translate=False``)."""
+    scale = robot.characteristic_length
+    shape = target.shape[:-1]
+    ncol = 6 if translate else 3
+    mu = np.full(shape, 1e-8)
+    iterations = np.zeros(shape, dtype=int)
+    lengths, unit, rotated, _ = leg_geometry(robot.base_points, robot.platform_points, position, rotation)
+    residual = lengths - target
+    cost = np.einsum("...i,...i->...", residual, residual)
+    eye = np.eye(ncol)
+    for _ in range(max_iter):
+        active = np.max(np.abs(residual), axis=-1) > tol * scale
+        if not np.any(active):
+            break
+        rot_cols = np.cross(rotated, unit) / scale
+        jac = np.concatenate([unit, rot_cols], axis=-1) if translate else rot_cols
+        jt = np.swapaxes(jac, -1, -2)
+        normal = jt @ jac
+        damping = mu[..., None, None] * (np.trace(normal, axis1=-2, axis2=-1)[..., None, None] / ncol + 1e-30)
+        step = -np.linalg.solve(normal + damping * eye, (jt @ residual[..., None]))[..., 0]
+        omega = step[..., -3:] / scale
+        new_rotation = so3_exp(omega) @ rotation
+        new_position = position + step[..., :3] if translate else position
+        n_lengths, n_unit, n_rotated, _ = leg_geometry(
+            robot.base_points, robot.platform_points, new_position, new_rotation
+        )
+        n_residual = n_lengths - target
+        n_cost = np.einsum("...i,...i->...", n_residual, n_residual)
+        accept = active & (n_cost < cost)
+        iterations = iterations + active
+        mu = np.where(accept, np.maximum(mu / 10.0, 1e-12), np.where(active, mu * 8.0, mu))
+        sel3, sel33, seln = accept[..., None], accept[..., None, None], accept[..., None]
+        position = np.where(sel3, new_position, position)
+        rotation = np.where(sel33, new_rotation, rotation)
+        residual = np.where(seln, n_residual, residual)
+        unit = np.where(sel33, n_unit, unit)
+        rotated = np.where(sel33, n_rotated, rotated)
+        cost = np.where(accept, n_cost, cost)
+    res = np.max(np.abs(residual), axis=-1)
+    pose = Pose(position if translate else None, rotation)
+    return ForwardKinematics(pose=pose, converged=res <= tol * scale, residual=res, iterations=iterations)
+
+
+def cone_axes_at(base: FloatArray, platform: FloatArray, home: Pose) -> tuple[FloatArray, FloatArray]:
+    """Cone axes = leg directions at the home pose (base frame, and platform frame)."""
+    position = np.zeros(3) if home.position is None else home.position
+    _, unit, _, _ = leg_geometry(base, platform, position, home.rotation)
+    return unit, unit @ home.rotation  # R^T g_i for each row
+
+
+def build(desc: GoughStewartFile) -> GoughStewart:
+    """The robot of a validated ``gough-stewart`` file, in SI units."""
+    ls, angle = desc.length_scale(), desc.angle_scale()
+    base = points_array(desc.base_points, ls)
+    platform = points_array(desc.platform_points, ls)
+    lo, hi = stroke_arrays(desc.stroke, 6, ls)
+    length = desc.characteristic_length * ls if desc.characteristic_length else float(
+        np.mean(np.linalg.norm(platform, axis=1))
+    )
+    if desc.home is not None:
+        home = parse_pose(desc.home.as_json(ls, angle), TaskSpace.SE3, "home")
+    else:
+        home = Pose(np.array([0.0, 0.0, default_home_height(base, platform, lo, hi)]), np.eye(3))
+    base_axes, platform_axes = cone_axes_at(base, platform, home)
+    source: dict[str, Any] = {}
+    if desc.reference_leg_lengths is not None:
+        source["reference_leg_lengths"] = (np.asarray(desc.reference_leg_lengths) * ls).tolist()
+    return GoughStewart(
+        name=desc.name,
+        architecture=desc.architecture,
+        description=desc.description,
+        reference=desc.reference,
+        base_points=base,
+        platform_points=platform,
+        stroke_min=lo,
+        stroke_max=hi,
+        base_cone=angle_or_inf(desc.joint_limits.base_cone, angle),
+        platform_cone=angle_or_inf(desc.joint_limits.platform_cone, angle),
+        leg_radius=desc.leg_radius * ls,
+        base_axes=base_axes,
+        platform_axes=platform_axes,
+        characteristic_length=length,
+        home=home,
+        source=source,
+    )
+
+
+registry.register(
+    "gough-stewart",
+    GoughStewartFile,
+    build,
+    "6-UPS/6-SPS Gough-Stewart platform (6-6, 6-3, 3-3)",
+)
