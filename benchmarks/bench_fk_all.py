@@ -1,0 +1,188 @@
+"""Benchmark of issue #9: all assembly modes of the Gough-Stewart platform by homotopy continuation.
+
+Side by side in one run: parakin's all-solutions forward kinematics (parameter
+homotopy, 40 paths) for Dietmeier's 6-6 instance and for random 6-6 instances,
+against Newton's method from many random starting poses run until it stops
+finding new roots (the usual workaround), with the published 346 s of an
+interval branch-and-prune solver on one core as a reference line.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from parakin.solvers.allsolutions import forward_kinematics_all, forward_kinematics_all_many
+from parakin.solvers.study import pose_to_study, quadric_matrices, study_system, study_to_pose
+
+DIETMEIER = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "dietmeier.yaml"
+PUBLISHED_INTERVAL_S = 346.0
+TARGET_MS = 100.0
+ALGORITHM_LIMIT_MS = (1.0, 3.0)
+
+
+def _dietmeier() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    try:
+        data = yaml.safe_load(DIETMEIER.read_text())
+        return np.array(data["base_points"]), np.array(data["platform_points"]), np.array(data["leg_lengths"])
+    except OSError:
+        # Same numbers as the shared file (Dietmeier 1998), for a checkout without ../shared.
+        base = [[0, 0, 0], [1.107915, 0, 0], [0.549094, 0.756063, 0], [0.735077, -0.223935, 0.525991],
+                [0.514188, -0.526063, -0.368418], [0.590473, 0.094733, -0.205018]]
+        plat = [[0, 0, 0], [0.542805, 0, 0], [0.956919, -0.528915, 0], [0.665885, -0.353482, 1.402538],
+                [0.478359, 1.158742, 0.107672], [-0.137087, -0.235121, 0.353913]]
+        lengths = [1.0, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071]
+        return np.array(base, float), np.array(plat, float), np.array(lengths)
+
+
+def _random_instances(n: int, seed: int = 99) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    a = rng.uniform(-1, 1, (n, 6, 3))
+    b = rng.uniform(-0.6, 0.6, (n, 6, 3))
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    p = rng.normal(size=(n, 3)) * 0.3 + [0.0, 0.0, 1.0]
+    w, x, y, z = q.T
+    R = np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
+    lengths = np.linalg.norm(p[:, None] + np.einsum("nij,nkj->nki", R, b) - a, axis=2)
+    return a, b, lengths
+
+
+def newton_multistart(
+    a: np.ndarray,
+    b: np.ndarray,
+    lengths: np.ndarray,
+    rng: np.random.Generator,
+    batch: int = 500,
+    patience: int = 3,
+    budget_s: float = 20.0,
+) -> tuple[int, float, int]:
+    """Newton from random real starting poses until ``patience`` batches bring no new root.
+
+    Real Newton iterations on the same polynomial system (Study coordinates,
+    per-start real chart ``c . E = 1``), vectorised over a batch of starts;
+    starts are uniform orientations and positions in a box that contains every
+    assembly mode. Returns (distinct real roots, seconds, starts used).
+    """
+    Q = quadric_matrices(a, b, lengths**2).real
+    box = float(np.max(lengths) + np.max(np.linalg.norm(a, axis=1)) + np.max(np.linalg.norm(b, axis=1)))
+    roots = np.zeros((0, 7))
+    quiet, starts = 0, 0
+    t0 = time.perf_counter()
+    while quiet < patience and time.perf_counter() - t0 < budget_s:
+        q = rng.normal(size=(batch, 4))
+        q /= np.linalg.norm(q, axis=1, keepdims=True)
+        x = pose_to_study(rng.uniform(-box, box, (batch, 3)), q).real
+        chart = x[:, :4] / np.sum(x[:, :4] ** 2, axis=1, keepdims=True)
+        with np.errstate(all="ignore"):
+            for _ in range(30):
+                F, J = study_system(x, Q, chart)
+                try:
+                    x = x - np.linalg.solve(J, F[..., None])[..., 0]
+                except np.linalg.LinAlgError:
+                    x = x - (np.linalg.pinv(J) @ F[..., None])[..., 0]
+            F, _ = study_system(x, Q, chart)
+        ok = np.all(np.isfinite(x), axis=1) & (np.max(np.abs(F), axis=1) < 1e-10)
+        starts += batch
+        if not np.any(ok):
+            quiet += 1
+            continue
+        p, qq = study_to_pose(x[ok])
+        cand = np.concatenate([p.real, qq.real], axis=1)
+        before = roots.shape[0]
+        for c in cand:
+            if roots.shape[0] == 0 or np.min(np.linalg.norm(roots - c, axis=1)) > 1e-6:
+                roots = np.vstack([roots, c])
+        quiet = 0 if roots.shape[0] > before else quiet + 1
+    return roots.shape[0], time.perf_counter() - t0, starts
+
+
+def run(quick: bool = False) -> list[dict[str, str]]:
+    """Benchmark rows (see the benchmark contract)."""
+    a, b, lengths = _dietmeier()
+    forward_kinematics_all(a, b, lengths)  # warm-up: loads the start system
+    times = []
+    for _ in range(3 if quick else 15):
+        t0 = time.perf_counter()
+        sol = forward_kinematics_all(a, b, lengths)
+        times.append(time.perf_counter() - t0)
+    ms = 1e3 * float(np.median(times))
+    t0 = time.perf_counter()
+    cert = forward_kinematics_all(a, b, lengths, certify=True)
+    ms_cert = 1e3 * (time.perf_counter() - t0)
+
+    rng = np.random.default_rng(5)
+    n_found, newton_s, n_starts = newton_multistart(a, b, lengths, rng, budget_s=1.0 if quick else 60.0)
+
+    n_inst = 5 if quick else 100
+    ra, rb, rl = _random_instances(n_inst)
+    t0 = time.perf_counter()
+    many = forward_kinematics_all_many(ra, rb, rl)
+    batch_ms = 1e3 * (time.perf_counter() - t0) / n_inst
+    t0 = time.perf_counter()
+    single = [forward_kinematics_all(ra[i], rb[i], rl[i]) for i in range(n_inst)]
+    single_ms = 1e3 * (time.perf_counter() - t0) / n_inst
+    complete = sum(s.complete for s in many)
+    real_hc = np.array([s.real_count for s in single])
+
+    n_newton = 3 if quick else 20
+    newton_found, newton_time = [], []
+    for i in range(n_newton):
+        k, secs, _ = newton_multistart(ra[i], rb[i], rl[i], rng, batch=200, budget_s=0.5 if quick else 10.0)
+        newton_found.append(k)
+        newton_time.append(secs)
+    frac = np.sum(newton_found) / max(1, np.sum(real_hc[:n_newton]))
+
+    lo, hi = ALGORITHM_LIMIT_MS
+    return [
+        {
+            "benchmark": "FK all solutions, Dietmeier 6-6 (40 real), one robot",
+            "parakin": f"{ms:.1f} ms ({sol.count} found, {sol.real_count} real, complete={sol.complete})",
+            "baseline": f"Newton multistart: {newton_s:.2f} s for {n_found}/40 roots ({n_starts} starts, until no new root)",
+            "ratio": f"{1e3 * newton_s / ms:.2g}x",
+            "target": f"< {TARGET_MS:.0f} ms",
+            "met": "yes" if ms < TARGET_MS and sol.count == 40 else "no",
+        },
+        {
+            "benchmark": "FK all solutions, Dietmeier, vs interval branch-and-prune",
+            "parakin": f"{ms:.1f} ms ({ms_cert:.1f} ms with alpha-test certification: {int(cert.certified.sum())}/40)",
+            "baseline": f"{PUBLISHED_INTERVAL_S:.0f} s (published, one core)",
+            "ratio": f"{1e3 * PUBLISHED_INTERVAL_S / ms:.0f}x",
+            "target": "-",
+            "met": "-",
+        },
+        {
+            "benchmark": f"FK all solutions, {n_inst} random 6-6 instances, per instance",
+            "parakin": f"{batch_ms:.1f} ms batched, {single_ms:.1f} ms one by one ({complete}/{n_inst} complete with 40)",
+            "baseline": (
+                f"Newton multistart ({n_newton} instances): {np.mean(newton_time) * 1e3:.0f} ms, "
+                f"{100 * frac:.0f}% of the real roots, no complex ones"
+            ),
+            "ratio": f"{np.mean(newton_time) * 1e3 / single_ms:.2g}x",
+            "target": "-",
+            "met": "-",
+        },
+        {
+            "benchmark": "Dietmeier: distance to the algorithmic limit (40 paths, compiled tracker)",
+            "parakin": f"{ms:.1f} ms (numpy, Python loop over steps)",
+            "baseline": f"{lo:.0f}-{hi:.0f} ms (issue #9 estimate)",
+            "ratio": f"{ms / hi:.0f}-{ms / lo:.0f}x slower",
+            "target": f"{lo:.0f}-{hi:.0f} ms (later issue)",
+            "met": "no" if ms > hi else "yes",
+        },
+    ]
+
+
+if __name__ == "__main__":
+    for row in run(quick=False):
+        print(" | ".join(row.values()))
