@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -9,6 +10,7 @@ import pytest
 import yaml
 
 from parakin.model import RobotFileError, catalog_names, load_description, load_robot
+from parakin.robots.protocols import RobotKind
 
 MINIMAL = {
     "name": "mini",
@@ -32,10 +34,18 @@ def test_catalog_lists_the_issue_robots():
 
 @pytest.mark.parametrize("name", catalog_names())
 def test_every_catalog_robot_loads_and_is_consistent_at_home(name):
+    """Every catalog robot loads, describes itself as JSON, and (holonomic or
+    switched) has finite inverse kinematics at its home pose in its first mode."""
     robot = load_robot(name)
-    ik = robot.inverse_kinematics(robot.home)
-    assert ik.joints.shape == (robot.n_joints,)
-    assert np.all(np.isfinite(ik.joints))
+    desc = json.loads(json.dumps(robot.describe()))
+    assert desc["name"] == robot.name and desc["architecture"] == robot.architecture
+    if robot.kind is RobotKind.NON_HOLONOMIC:
+        assert robot.n_actuators < robot.dof
+        return
+    target = robot.mode(robot.modes()[0]) if robot.kind is RobotKind.SWITCHED else robot
+    ik = target.inverse_kinematics(robot.home)
+    assert ik.joints.shape == (target.n_joints,)
+    assert np.all(np.isfinite(ik.joints)) and np.all(ik.reachable)
 
 
 def test_minimal_file_needs_only_four_fields(tmp_path):

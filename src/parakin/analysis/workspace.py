@@ -39,6 +39,40 @@ FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
+class WorkspaceRequest:
+    """What ``parakin workspace`` asks of a family with its own workspace representation."""
+
+    resolution: int
+    singularity_threshold: float
+    output: Path | None = None
+    progress: Progress | None = None
+    options: dict[str, Any] = field(default_factory=dict)
+
+
+CustomWorkspace = Callable[[Any, WorkspaceRequest], dict[str, Any]]
+_CUSTOM: dict[str, CustomWorkspace] = {}
+
+
+def register_workspace(architecture: str, sweep: CustomWorkspace) -> None:
+    """Register the workspace sweep of a family whose workspace is not a pose grid.
+
+    The function returns the CLI payload: ``"summary"`` (self-describing, with
+    ``"robot"``, ``"sweep"``, ``"points"``, ``"satisfied"``, ``"feasible"``,
+    ``"feasible_fraction"``, ``"parameters"``, ``"parakin_version"``) and, when
+    ``request.output`` is set, ``"files"``. Example: the nS-2UPS orientation
+    workspace in the (e_x, e_y, gamma) representation of thesis sec. 7.6.1.
+    """
+    _CUSTOM[architecture] = sweep
+
+
+def custom_workspace(architecture: str) -> CustomWorkspace | None:
+    """The registered sweep of an architecture, if it has its own."""
+    import parakin.analysis  # noqa: F401  (the package registers the built-in ones)
+
+    return _CUSTOM.get(architecture)
+
+
+@dataclass(frozen=True)
 class WorkspaceResult:
     """Masks over a grid, one per constraint, plus the inverse condition number.
 

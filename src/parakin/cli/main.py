@@ -94,8 +94,15 @@ def show_command(robot: RobotArg, as_json: JsonOpt = False) -> None:
 @handles_input_errors
 def ik_command(robot: RobotArg, pose: PoseOpt, as_json: JsonOpt = False) -> None:
     """Inverse kinematics: the joint coordinates of a pose, and which limits it respects."""
-    r = _holonomic(robot_from(robot), "ik")
+    r = robot_from(robot)
     p = parse_pose(pose, r.task_space)
+    if hasattr(r, "inverse_kinematics_report"):
+        # Families whose IK is not a single joint vector (e.g. the linapod's arrangements).
+        payload, ok = r.inverse_kinematics_report(p)
+        emit(payload, r.name, as_json, print_mapping)
+        finish(ok)
+        return
+    _holonomic(r, "ik")
     ik = r.inverse_kinematics(p)
     limits = {k: bool(v) for k, v in r.limit_checks(p, ik).items()}
     reachable = bool(ik.reachable)
@@ -118,11 +125,21 @@ def fk_command(
     guess: Annotated[Optional[str], typer.Option("--guess", help="Initial pose (default: the robot's home).")] = None,
     tol: Annotated[float, typer.Option(help="Tolerance on joint errors, relative to the characteristic length.")] = 1e-12,
     max_iter: Annotated[int, typer.Option(help="Maximum Newton iterations.")] = 50,
+    all_solutions: Annotated[
+        bool, typer.Option("--all", help="Every assembly mode (all solutions), not Newton from a guess.")
+    ] = False,
     as_json: JsonOpt = False,
 ) -> None:
-    """Forward kinematics by damped Newton from a guess (exit 1 if it does not converge)."""
+    """Forward kinematics by damped Newton from a guess, or every assembly mode with --all."""
     r = _holonomic(robot_from(robot), "fk")
     q = parse_joints(joints, r.n_joints)
+    if all_solutions:
+        if not hasattr(r, "forward_kinematics_all_report"):
+            fail_input(f"{r.name} ({r.architecture}) has no all-solutions forward kinematics yet")
+        payload, ok = r.forward_kinematics_all_report(q)
+        emit(payload, r.name, as_json, print_mapping)
+        finish(ok)
+        return
     start = parse_pose(guess, r.task_space, "guess") if guess else None
     fk = r.forward_kinematics(q, start, tol=tol, max_iter=max_iter)
     converged = bool(fk.converged)
@@ -158,14 +175,23 @@ def singularity_command(
     as_json: JsonOpt = False,
 ) -> None:
     """Determinant, inverse condition number and smallest singular value of the homogenised Jacobian."""
-    r = _holonomic(robot_from(robot), "singularity")
+    r = robot_from(robot)
     if characteristic_length is not None and not characteristic_length > 0:
         fail_input(f"--characteristic-length must be positive, got {characteristic_length}")
     p = parse_pose(pose, r.task_space)
-    m = singularity_measures(r, p, characteristic_length)
-    emit({"pose": p.to_json(), "measures": m.to_json()}, r.name, as_json, print_mapping)
+    payload: dict[str, Any] = {"pose": p.to_json()}
+    if hasattr(r, "singularity_report"):
+        # Families with their own measures (det M of the 3-nSPU, internal singularities of H4...).
+        payload.update(r.singularity_report(p, characteristic_length))
+    else:
+        _holonomic(r, "singularity")
+        payload["measures"] = singularity_measures(r, p, characteristic_length).to_json()
+    emit(payload, r.name, as_json, print_mapping)
 
 
+from parakin.cli import controllability as _controllability  # noqa: E402,F401  (registers `controllability`)
+from parakin.cli import examples as _examples  # noqa: E402,F401  (registers `examples`)
+from parakin.cli import plan as _plan  # noqa: E402,F401  (registers `plan`)
 from parakin.cli import tour as _tour  # noqa: E402,F401  (registers `tour`)
 from parakin.cli import workspace as _workspace  # noqa: E402,F401  (registers `workspace`)
 

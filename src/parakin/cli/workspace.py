@@ -10,7 +10,13 @@ import numpy as np
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-from parakin.analysis.workspace import WorkspaceResult, constant_orientation_workspace, orientation_workspace
+from parakin.analysis.workspace import (
+    WorkspaceRequest,
+    WorkspaceResult,
+    constant_orientation_workspace,
+    custom_workspace,
+    orientation_workspace,
+)
 from parakin.cli.common import emit, fail_input, handles_input_errors, print_mapping, robot_from, stderr
 from parakin.cli.main import app
 from parakin.geometry.pose import TaskSpace
@@ -100,6 +106,15 @@ def workspace_command(
 ) -> None:
     """Sweep a grid of poses and count, per constraint, the poses that satisfy it."""
     r = robot_from(robot)
+    if not 0.0 <= threshold <= 1.0:
+        fail_input(f"--threshold must be in [0, 1], got {threshold}")
+    special = custom_workspace(r.architecture)
+    if special is not None:
+        # A family with its own workspace representation (e.g. the nS-2UPS (e_x, e_y, gamma)).
+        options = {"sweep": sweep, "pose": pose} if sweep or pose else {}
+        request = WorkspaceRequest(resolution, threshold, output, None, options)
+        emit(special(r, request), r.name, as_json, print_mapping)
+        return
     if sweep is None:
         sweep = "orientation" if r.task_space is TaskSpace.SO3 else "position"
     if sweep not in ("position", "orientation"):

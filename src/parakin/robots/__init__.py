@@ -1,7 +1,15 @@
 """Robot families; importing this package registers every built-in architecture."""
 
 from parakin.model.loading import load_robot
-from parakin.robots import gough_stewart, spherical  # noqa: F401  (registration)
+from parakin.robots import (  # noqa: F401  (registration)
+    brrps,
+    gough_stewart,
+    linapod,
+    ns2ups_file,
+    nspu,
+    schoenflies_robot,
+    spherical,
+)
 from parakin.robots.gough_stewart import GoughStewart
 from parakin.robots.protocols import (
     ForwardKinematics,

@@ -14,6 +14,17 @@ methods that are pure functions of arrays (batched over leading axes):
 
 Dispatch is on the ``kind`` attribute (a :class:`RobotKind`), so a new family
 slots in by implementing the protocol of its kind.
+
+Optional methods that the CLI uses when a family has them (so that a family with
+its own measures or outputs never edits the CLI):
+
+* ``singularity_report(pose, characteristic_length=None) -> dict`` -- the payload of
+  ``parakin singularity`` (must hold ``"measures"``); default: the homogenised
+  Jacobian measures of :mod:`parakin.analysis.singularity`;
+* ``forward_kinematics_all_report(joints) -> (dict, ok)`` -- ``parakin fk --all``;
+* ``inverse_kinematics_report(pose) -> (dict, ok)`` -- ``parakin ik`` for families
+  whose inverse kinematics is not one joint vector (the linapod's arrangements);
+* ``controllability_report(pose) -> dict`` -- ``parakin controllability``.
 """
 
 from __future__ import annotations

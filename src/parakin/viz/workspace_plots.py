@@ -16,7 +16,15 @@ from parakin.fileio import atomic_path  # noqa: E402
 
 # Order in which a failing point is attributed to a constraint in the pictures.
 CONSTRAINT_ORDER = ("reachable", "stroke", "joint_cones", "leg_clearance", "singularity")
-COLORS = ["#2ca02c", "#d62728", "#ff7f0e", "#9467bd", "#8c564b", "#7f7f7f"]
+# Feasible first, then one colour per constraint (families may add their own masks).
+COLORS = ["#2ca02c", "#d62728", "#ff7f0e", "#9467bd", "#8c564b", "#7f7f7f",
+          "#e377c2", "#bcbd22", "#17becf", "#1f77b4", "#aec7e8", "#ffbb78"]
+
+
+def _colors(n: int) -> list[str]:
+    """``n`` distinct colours (COLORS, then the tab20 cycle for very many constraints)."""
+    extra = [matplotlib.colors.to_hex(c) for c in plt.get_cmap("tab20").colors]
+    return (COLORS + extra * (1 + n // len(extra)))[:n]
 
 
 def first_violation(result: WorkspaceResult) -> np.ndarray:
@@ -39,7 +47,8 @@ def plot_slices(result: WorkspaceResult, path: str | Path, slices: int = 6, dpi:
     a, b, c = (result.axes[n] for n in names)
     code = first_violation(result)
     labels = _labels(result)
-    cmap = ListedColormap(COLORS[: len(labels)])
+    colors = _colors(len(labels))
+    cmap = ListedColormap(colors)
     # Slice where the workspace is: between the first and last section holding a feasible point.
     occupied = np.flatnonzero(code.reshape(-1, len(c)).min(axis=0) == 0) if code.size else np.array([])
     lo, hi = (occupied[0], occupied[-1]) if occupied.size else (0, len(c) - 1)
@@ -55,7 +64,7 @@ def plot_slices(result: WorkspaceResult, path: str | Path, slices: int = 6, dpi:
         ax.set_aspect("equal" if result.sweep == "constant-orientation" else "auto")
     for ax in list(axes.flat)[len(picks):]:
         ax.axis("off")
-    handles = [plt.Rectangle((0, 0), 1, 1, color=COLORS[i]) for i in range(len(labels))]
+    handles = [plt.Rectangle((0, 0), 1, 1, color=colors[i]) for i in range(len(labels))]
     fig.legend(handles, labels, loc="outside lower center", ncols=len(labels), fontsize="small")
     summary = result.summary()
     fig.suptitle(

@@ -1,0 +1,9 @@
+"""The built-in seed examples: importing this module registers every family's examples."""
+
+import importlib
+
+# One module per seed topic; a module whose robot family is missing is skipped loudly in tests.
+MODULES = ()
+
+for _name in MODULES:
+    importlib.import_module(f"parakin.examples.{_name}")
