@@ -17,7 +17,7 @@ def examples_command(
     example_id: Annotated[Optional[str], typer.Option("--id", help="Only this example (see the list without --id).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print exactly one JSON object on stdout.")] = False,
 ) -> None:
-    """Compute every registered seed example and compare it with the published value (exit 1 if any disagrees)."""
+    """Compute every registered seed example and compare it with the published value (exit 1 if one disagrees that is not a known discrepancy)."""
     registry = examples()
     if example_id is not None:
         if example_id not in registry:
@@ -37,8 +37,9 @@ def examples_command(
         stdout.print(table)
 
     agreeing = sum(r["agrees"] for r in rows)
-    emit({"examples": rows, "count": len(rows), "agreeing": agreeing}, None, as_json, human)
-    finish(agreeing == len(rows))
+    failing = [r["id"] for r in rows if not r["agrees"] and not r["known_discrepancy"]]
+    emit({"examples": rows, "count": len(rows), "agreeing": agreeing, "failing": failing}, None, as_json, human)
+    finish(not failing)
 
 
 def _short(value: Any) -> str:

@@ -38,6 +38,9 @@ class SeedExample:
     tolerance: float
     note: str = ""
     robot: str | None = None
+    known_discrepancy: bool = False
+    """True when the published value is known to be wrong (garbled, a typo); ``note`` says why
+    and what is right. Such an example is still computed and shown, but does not fail."""
 
     def evaluate(self) -> dict[str, Any]:
         """Compute parakin's value and compare it with the published one."""
@@ -53,6 +56,7 @@ class SeedExample:
             "agrees": agrees(self.published, computed, self.tolerance),
             "note": self.note,
             "robot": self.robot,
+            "known_discrepancy": self.known_discrepancy,
         }
 
 

@@ -25,6 +25,10 @@ from parakin.model.errors import InputError
 ORIENTATION_KEYS = ("quaternion", "rpy", "euler", "matrix")
 
 
+
+QUATERNION_NORM_TOLERANCE = 1e-3
+"""A quaternion whose norm is this close to 1 is normalised; further off it is an error."""
+
 def read_json_argument(text: str, what: str) -> Any:
     """Parse a CLI argument that is a JSON string or ``@path`` to a JSON file."""
     source = what
@@ -69,8 +73,11 @@ def _rotation(obj: dict[str, Any], what: str) -> np.ndarray:
     if key == "quaternion":
         q = _vector(obj, key, 4, what)
         norm = np.linalg.norm(q)
-        if abs(norm - 1.0) > 1e-6:
-            raise InputError(f"{what}: 'quaternion' must have unit norm, got norm {norm:.6g}")
+        # Within 1e-3 of unit norm: normalised (published quaternions carry 4-digit rounding).
+        if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
+            raise InputError(
+                f"{what}: 'quaternion' must have unit norm (within {QUATERNION_NORM_TOLERANCE:g}), got norm {norm:.6g}"
+            )
         return quat_to_matrix(q / norm)
     if key == "rpy":
         return rpy_to_matrix(_vector(obj, key, 3, what))
