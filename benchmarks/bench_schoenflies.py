@@ -25,12 +25,14 @@ def run(quick: bool = False) -> list[dict[str, str]]:
     robot = par4()
     n = 20_000 if quick else 1_000_000
     poses = _workspace_poses(robot, n)
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     sweep = internal_singularity_sweep(robot, poses)
-    dt = time.perf_counter() - t
+    dt, cpu = time.perf_counter() - t, time.process_time() - c
     t10 = dt * 1e6 / n
+    # CPU time beside the wall time: on a shared 2-core machine the wall time mostly measures the load
     rows.append({"benchmark": f"Par4 internal-singularity sweep ({n:.0e} poses, IK + J_int + D_ijk + det J_x, J_q)",
-                 "parakin": f"{dt:.2f} s ({n / dt:.2e} poses/s; min max|D| = {np.nanmin(sweep['internal']):.3f})",
+                 "parakin": f"{dt:.2f} s wall, {cpu:.2f} s CPU ({n / dt:.2e} poses/s; "
+                            f"min max|D| = {np.nanmin(sweep['internal']):.3f})",
                  "baseline": "-", "ratio": "-", "target": "1e6 poses < 10 s",
                  "met": "yes" if t10 < 10 else "no"})
 

@@ -263,3 +263,38 @@ def test_h4_json_api(robot):
     assert fk["count"] == 8 and fk["real_count"] == 2 and len(fk["solutions"]) == 8
     assert {"pose", "real", "residual"} <= set(fk["solutions"][0])
     assert robot.to_json()["architecture"] == "h4"
+
+
+def _seed_example(example_id):
+    from parakin.examples import schoenflies as ex
+
+    return {e.id: e for e in ex.EXAMPLES}[example_id].evaluate()
+
+
+@pytest.mark.parametrize("example_id", ["h4-ik-seed-pose", "h4-fk-real-roots", "h4-fk-expected-mode",
+                                        "h4-fk-second-mode", "h4-fk-real-count", "h4-inverse-jacobian-origin",
+                                        "h4-condition-origin"])
+def test_seed_002_examples_agree(example_id):
+    """Seed 002 sec. 3.2.2-3.6 numbers through parakin.examples.schoenflies (the public API): IK of the
+    seed pose, the two real FK roots and their poses, the inverse Jacobian and 8.56 at the origin."""
+    row = _seed_example(example_id)
+    assert row["agrees"] and not row["known_discrepancy"], row
+
+
+def test_seed_002_examples_that_are_not_reproducible():
+    """Sec. 3.2.2's "twelve solutions": the exact count is 8 (see test_fk_seed_example_all_modes);
+    sec. 3.5's 23 m/s^2 and 2.5 rad/s^2: at rest the relation gives 7.5 m/s^2 and 1250 rad/s^2 (see
+    test_accelerations_finite_differences).  Both are registered as known discrepancies with what is right."""
+    count = _seed_example("h4-fk-complex-count")
+    assert count["published"] == 12 and count["computed"] == 8 and count["known_discrepancy"] and not count["agrees"]
+    acc = _seed_example("h4-acceleration-example")
+    np.testing.assert_allclose(acc["computed"], [7.5, 1250.0], rtol=1e-12)
+    assert acc["known_discrepancy"] and not acc["agrees"]
+
+
+@pytest.mark.parametrize("example_id", ["h4-symmetric-internal-singularity", "h4-nonsymmetric-no-internal-singularity"])
+def test_seed_001_h4_arrangement_claims(example_id):
+    """Seed 001 sec. III-B: the symmetric H4 has internal singularities in its central workspace, the
+    non-symmetric one (seed 002's robot) has none there."""
+    row = _seed_example(example_id)
+    assert row["agrees"] and not row["known_discrepancy"], row

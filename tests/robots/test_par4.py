@@ -221,3 +221,28 @@ def test_benchmark_quick():
     spec.loader.exec_module(mod)
     rows = mod.run(quick=True)
     assert len(rows) == 2 and all({"benchmark", "parakin", "baseline", "ratio", "target", "met"} <= set(r) for r in rows)
+
+
+@pytest.mark.parametrize("example_id", ["par4-amplification", "par4-no-internal-singularity"])
+def test_seed_001_examples_agree(example_id):
+    """Seed 001 sec. II (rho = 4 gives +-pi) and sec. III-B (eq. (15) holds over the workspace) through
+    parakin.examples.schoenflies."""
+    from parakin.examples import schoenflies as ex
+
+    row = {e.id: e for e in ex.EXAMPLES}[example_id].evaluate()
+    assert row["agrees"] and not row["known_discrepancy"], row
+
+
+@pytest.mark.parametrize("name", ["par4", "i4", "h4"])
+def test_joint_motion_equals_the_separate_relations(name):
+    """joint_motion shares one IK between eq. (35) of seed 002 (velocities) and eqs. (40)-(41)
+    (accelerations): it must return exactly what the separate functions return."""
+    r = ROBOTS[name]()
+    p = _poses(r, 50, seed=21)
+    rng = np.random.default_rng(22)
+    v, a = rng.normal(size=(2, 50, 4))
+    q, ok, qd, qdd = S.joint_motion(r, p, v, a)
+    assert ok.all()
+    np.testing.assert_allclose(q, S.inverse_kinematics(r, p)[0], rtol=0, atol=0)
+    np.testing.assert_allclose(qd, S.joint_velocities(r, p, v), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(qdd, S.joint_accelerations(r, p, v, a), rtol=1e-12, atol=1e-12)

@@ -1,4 +1,8 @@
-"""Dynamics: the Par4 inverse dynamic model of seed 001 sec. IV and its multibody reference."""
+"""Dynamics: the Par4 inverse dynamic model of seed 001 sec. IV.
+
+Its independent check (every body, virtual power, finite differences) is
+:mod:`parakin.dynamics.virtual_work_reference`.
+"""
 
 from parakin.dynamics.par4_dynamics import (
     Par4DynamicParameters,
@@ -7,6 +11,7 @@ from parakin.dynamics.par4_dynamics import (
     half_plate_accelerations,
     half_plate_jacobians,
     half_plate_positions,
+    has_dynamic_model,
     inverse_dynamics,
     lumped_energies,
     plate_parallelogram_length,
@@ -20,6 +25,7 @@ __all__ = [
     "half_plate_accelerations",
     "half_plate_jacobians",
     "half_plate_positions",
+    "has_dynamic_model",
     "inverse_dynamics",
     "lumped_energies",
     "plate_parallelogram_length",

@@ -45,7 +45,7 @@ from parakin.robots.schoenflies import (
     as_pose_array,
     internal_coordinate,
     inverse_kinematics,
-    joint_accelerations,
+    joint_motion,
     joint_velocities,
     platform_point_derivatives,
     platform_points,
@@ -58,6 +58,7 @@ __all__ = [
     "half_plate_accelerations",
     "half_plate_jacobians",
     "half_plate_positions",
+    "has_dynamic_model",
     "inverse_dynamics",
     "lumped_energies",
     "plate_parallelogram_length",
@@ -174,8 +175,14 @@ class Par4Torques:
     reachable: NDArray[np.bool_]
 
 
+def has_dynamic_model(robot: SchoenfliesRobot) -> bool:
+    """True for a Par4-like robot (revolute actuators, circular plate of coupled halves), the
+    robots eq. (35) of seed 001 describes."""
+    return robot.actuator == "revolute" and robot.platform == "circular" and bool(robot.coupled_halves)
+
+
 def _check_par4(robot: SchoenfliesRobot) -> None:
-    if robot.actuator != "revolute" or robot.platform != "circular" or not robot.coupled_halves:
+    if not has_dynamic_model(robot):
         raise ValueError(f"robot must be a Par4-like robot (revolute actuators, circular coupled plate), "
                          f"got {robot.name!r} ({robot.actuator}, {robot.platform})")
 
@@ -302,9 +309,7 @@ def inverse_dynamics(robot: SchoenfliesRobot, params: Par4DynamicParameters, pos
     _check_par4(robot)
     pose, pose_dot, pose_ddot = np.broadcast_arrays(as_pose_array(pose), as_pose_array(pose_dot, "pose_dot"),
                                                     as_pose_array(pose_ddot, "pose_ddot"))
-    q, ok = inverse_kinematics(robot, pose)
-    qd = joint_velocities(robot, pose, pose_dot)
-    qdd = joint_accelerations(robot, pose, pose_dot, pose_ddot)
+    q, ok, qd, qdd = joint_motion(robot, pose, pose_dot, pose_ddot)
     tau1 = actuator_inertia(robot, params) * qdd
     J = half_plate_jacobians(robot, pose, q)
     _, _, xdd = half_plate_accelerations(robot, pose, pose_dot, pose_ddot)
@@ -358,9 +363,7 @@ def rod_inertia_correction(robot: SchoenfliesRobot, params: Par4DynamicParameter
     _check_par4(robot)
     pose, pose_dot, pose_ddot = np.broadcast_arrays(as_pose_array(pose), as_pose_array(pose_dot, "pose_dot"),
                                                     as_pose_array(pose_ddot, "pose_ddot"))
-    q, _ = inverse_kinematics(robot, pose)
-    qd = joint_velocities(robot, pose, pose_dot)
-    qdd = joint_accelerations(robot, pose, pose_dot, pose_ddot)
+    q, _, qd, qdd = joint_motion(robot, pose, pose_dot, pose_ddot)
     J1 = half_plate_jacobians(robot, pose, q)[..., 0, :, :]
     T, _, xdd = half_plate_accelerations(robot, pose, pose_dot, pose_ddot)
     J = np.linalg.solve(T[..., 0, :, :], J1)  # dX/dq of the plate centre (T_1 is unit upper triangular)

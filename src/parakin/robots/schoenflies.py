@@ -43,6 +43,7 @@ __all__ = [
     "inverse_kinematics",
     "isotropic_length_scale",
     "joint_accelerations",
+    "joint_motion",
     "joint_velocities",
     "platform_point_derivatives",
     "platform_points",
@@ -386,6 +387,23 @@ def joint_accelerations(robot: SchoenfliesRobot, pose: NDArray, pose_dot: NDArra
     q_dot = np.einsum("...ij,...j->...i", Jx, pose_dot) / Jq
     bias = _acceleration_bias(robot, pose, q, pose_dot, q_dot)
     return (np.einsum("...ij,...j->...i", Jx, pose_ddot) + bias) / Jq
+
+
+def joint_motion(robot: SchoenfliesRobot, pose: NDArray, pose_dot: NDArray,
+                 pose_ddot: NDArray) -> tuple[NDArray, NDArray[np.bool_], NDArray, NDArray]:
+    """``q, reachable, q_dot, q_ddot`` of a pose trajectory with one inverse kinematics.
+
+    The same relations as :func:`joint_velocities` (seed 002 eq. (35)) and
+    :func:`joint_accelerations` (seed 002 eqs. (40)-(41)), sharing ``q``,
+    ``J_x`` and ``J_q`` (for the dynamics, which needs all of them).
+    """
+    pose_dot = as_pose_array(pose_dot, "pose_dot")
+    pose_ddot = as_pose_array(pose_ddot, "pose_ddot")
+    q, ok = inverse_kinematics(robot, pose)
+    Jx, Jq = velocity_jacobians(robot, pose, q)
+    q_dot = np.einsum("...ij,...j->...i", Jx, pose_dot) / Jq
+    bias = _acceleration_bias(robot, pose, q, pose_dot, q_dot)
+    return q, ok, q_dot, (np.einsum("...ij,...j->...i", Jx, pose_ddot) + bias) / Jq
 
 
 def pose_acceleration(robot: SchoenfliesRobot, pose: NDArray, q_dot: NDArray, q_ddot: NDArray) -> NDArray:
