@@ -100,8 +100,11 @@ def newton_multistart(
         p, qq = study_to_pose(x[ok])
         cand = np.concatenate([p.real, qq.real], axis=1)
         before = roots.shape[0]
+        flip = np.concatenate([np.ones(3), -np.ones(4)])  # q and -q are the same pose (w = 0 ones)
         for c in cand:
-            if roots.shape[0] == 0 or np.min(np.linalg.norm(roots - c, axis=1)) > 1e-6:
+            if roots.shape[0] == 0 or min(
+                np.min(np.linalg.norm(roots - c, axis=1)), np.min(np.linalg.norm(roots - flip * c, axis=1))
+            ) > 1e-6:
                 roots = np.vstack([roots, c])
         quiet = 0 if roots.shape[0] > before else quiet + 1
     return roots.shape[0], time.perf_counter() - t0, starts
@@ -111,12 +114,17 @@ def run(quick: bool = False) -> list[dict[str, str]]:
     """Benchmark rows (see the benchmark contract)."""
     a, b, lengths = _dietmeier()
     forward_kinematics_all(a, b, lengths)  # warm-up: loads the start system
-    times = []
+    times, cpu = [], []
     for _ in range(3 if quick else 15):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         sol = forward_kinematics_all(a, b, lengths)
         times.append(time.perf_counter() - t0)
-    ms = 1e3 * float(np.median(times))
+        cpu.append(time.process_time() - c0)
+    # The best of the repeats (the usual estimator on a shared machine) and the CPU time
+    # of this process, which other processes competing for the cores inflate much less.
+    ms = 1e3 * float(np.min(times))
+    ms_median = 1e3 * float(np.median(times))
+    ms_cpu = 1e3 * float(np.median(cpu))
     t0 = time.perf_counter()
     cert = forward_kinematics_all(a, b, lengths, certify=True)
     ms_cert = 1e3 * (time.perf_counter() - t0)
@@ -147,7 +155,10 @@ def run(quick: bool = False) -> list[dict[str, str]]:
     return [
         {
             "benchmark": "FK all solutions, Dietmeier 6-6 (40 real), one robot",
-            "parakin": f"{ms:.1f} ms ({sol.count} found, {sol.real_count} real, complete={sol.complete})",
+            "parakin": (
+                f"{ms:.1f} ms best, {ms_median:.1f} ms median wall, {ms_cpu:.1f} ms CPU "
+                f"({sol.count} found, {sol.real_count} real, complete={sol.complete})"
+            ),
             "baseline": f"Newton multistart: {newton_s:.2f} s for {n_found}/40 roots ({n_starts} starts, until no new root)",
             "ratio": f"{1e3 * newton_s / ms:.2g}x",
             "target": f"< {TARGET_MS:.0f} ms",

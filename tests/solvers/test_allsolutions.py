@@ -108,7 +108,7 @@ def test_dietmeier_same_solutions_through_an_intermediate_instance() -> None:
         DIETMEIER_PLATFORM[None].astype(complex),
         (DIETMEIER_LENGTHS**2)[None].astype(complex),
     )
-    x, status, _ = _track(start, target, np.random.default_rng(7), None, via=True)
+    x, status, _, _ = _track(start, target, np.random.default_rng(7), None, via=True)
     good = status == 0
     assert np.count_nonzero(good) >= 38
     from parakin.solvers.study import study_to_pose
@@ -198,3 +198,29 @@ def test_misuse_raises_value_error() -> None:
         forward_kinematics_all(a, b, lengths, family="6-3")
     with pytest.raises(ValueError, match="finite"):
         forward_kinematics_all(a, b, lengths * np.nan)
+
+
+def _benchmark_instance(index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Instance ``index`` of benchmarks/bench_fk_all.py's 100 random 6-6 robots (same generator, seed 99)."""
+    n = 100
+    rng = np.random.default_rng(99)
+    a = rng.uniform(-1, 1, (n, 6, 3))
+    b = rng.uniform(-0.6, 0.6, (n, 6, 3))
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    p = rng.normal(size=(n, 3)) * 0.3 + [0.0, 0.0, 1.0]
+    return a[index], b[index], _ik(p[index], q[index], a[index], b[index])
+
+
+def test_path_jump_is_caught_by_re_tracking() -> None:
+    """Deliverable 3: on this instance two of the 40 paths end, regular, at the same solution.
+
+    No path fails, so only the count of distinct solutions reveals it (39 < 40);
+    re-tracking through a random intermediate instance recovers the 40th.
+    """
+    a, b, lengths = _benchmark_instance(61)
+    once = forward_kinematics_all(a, b, lengths, max_retracks=0)
+    assert once.paths_failed == 0 and once.count == 39 and not once.complete
+    sol = forward_kinematics_all(a, b, lengths)
+    assert sol.count == 40 and sol.complete and sol.passes == 2 and sol.paths_at_infinity == 0
+    _check_independent_ik(sol, a, b, lengths, 1e-9)

@@ -8,12 +8,7 @@ from scipy.spatial.transform import Rotation
 
 from parakin.geometry import quat_multiply
 from parakin.solvers.homotopy import QuadraticParameterHomotopy, distinct_points, newton
-from parakin.solvers.start_systems import (
-    generate_start_system,
-    load_start_system,
-    read_start_system,
-    regenerate,
-)
+from parakin.solvers.start_systems import generate_start_system, load_start_system
 from parakin.solvers.study import (
     COINCIDENT_PAIRS,
     GENERIC_COUNT,
@@ -185,13 +180,7 @@ def test_shipped_start_systems_are_solutions(family: str) -> None:
     assert eq(pa, pairs_a) and eq(pb, pairs_b)
 
 
-def test_monodromy_regenerates_a_start_system(tmp_path) -> None:
-    """Monodromy from one point of the 3-3 family finds all 16 solutions (seed 000, thesis sec. 5.2 count)."""
-    path = regenerate("3-3", seed=123, path=tmp_path / "3-3_start.npz")
-    start = read_start_system(path)
-    assert start.family == "3-3" and start.solutions.shape == (16, 8)
-    hom = StudyHomotopy(start.parameters, start.parameters, start.patch)
-    x, last, _ = newton(hom.evaluate, start.solutions, np.ones(16), 2)
-    assert np.all(last < 1e-12)
+def test_unknown_family_is_an_error() -> None:
+    """The monodromy itself is tested through its command in test_start_systems.py."""
     with pytest.raises(ValueError, match="family"):
         generate_start_system("6-4")

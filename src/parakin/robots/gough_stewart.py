@@ -12,7 +12,7 @@ platform reference point).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,10 +22,14 @@ from scipy.optimize import brentq
 from parakin.geometry.pose import Pose, TaskSpace
 from parakin.geometry.rotations import so3_exp
 from parakin.model import registry
+from parakin.model.errors import InputError
 from parakin.model.poses import parse_pose
 from parakin.model.schema import JointLimits, Point3, PoseSpec, RobotFile, Stroke, angle_or_inf, points_array
 from parakin.robots.protocols import ForwardKinematics, InverseKinematics
 from parakin.robots.sps_legs import SPSLegRobot, leg_geometry
+
+if TYPE_CHECKING:
+    from parakin.solvers.allsolutions import AllSolutions
 
 FloatArray = NDArray[np.float64]
 
@@ -154,6 +158,96 @@ class GoughStewart(SPSLegRobot):
             if fast is not None:
                 return fast
         return _levenberg_marquardt(self, joints, position, rotation, tol, max_iter, translate=True)
+
+    def forward_kinematics_all(self, joints: NDArray, *, certify: bool = True) -> "AllSolutions":
+        """Every assembly mode for leg lengths ``joints`` (6,), by homotopy continuation (issue #9).
+
+        Thin over :func:`parakin.solvers.allsolutions.forward_kinematics_all`
+        (parameter homotopy in Study coordinates from the shipped start system of
+        the robot's family: 40 paths for a 6-6 platform, 16 for a 6-3, 3-6 or
+        octahedral 3-3 one). Positions and residuals are in SI units.
+
+        Raises
+        ------
+        InputError
+            If ``joints`` is not 6 finite positive leg lengths.
+        """
+        from parakin.solvers.allsolutions import forward_kinematics_all
+
+        q = np.asarray(joints, dtype=float)
+        if q.shape != (6,) or not np.all(np.isfinite(q)) or np.any(q <= 0):
+            raise InputError(f"joints: need 6 finite positive leg lengths (m), got {q.tolist()}")
+        return forward_kinematics_all(self.base_points, self.platform_points, q, certify=certify)
+
+    def forward_kinematics_all_report(self, joints: NDArray) -> tuple[dict[str, Any], bool]:
+        """``parakin fk --all``: every assembly mode, with the checks of issue #9 (see docs/fk_all.md).
+
+        Keys: ``status``, ``joints``, ``family`` and ``generic_count`` (start
+        system used and its number of paths), ``count`` (distinct solutions
+        found, complex ones included), ``real_count``, ``solutions`` (real ones
+        first), ``complete`` (the generic count of distinct regular solutions
+        was found, each certified by Smale's alpha test), ``paths_failed``
+        (paths of the first pass that did not end at a regular solution),
+        ``paths_at_infinity`` (those that diverged: solutions at infinity of a
+        non-generic geometry) and ``passes`` (tracking passes, 1 + re-trackings
+        through random instances).
+        Each solution has ``pose`` (``Pose.to_json()`` of a real solution; for
+        a complex one the real parts of its ``position`` and ``quaternion``),
+        ``real``, ``residual`` (max leg-length error, m), ``condition`` (of the
+        6x6 leg Jacobian, lengths in units of the robot's size; large near a
+        singularity), ``certified``; a real one adds ``limits`` (as ``parakin
+        ik``), a complex one ``pose_imag`` (imaginary parts) and ``imag_norm``.
+        ``ok`` is ``complete``.
+        """
+        sol = self.forward_kinematics_all(joints)
+        real_idx = np.flatnonzero(sol.real)
+        limits: dict[str, NDArray[np.bool_]] = {}
+        if real_idx.size:
+            poses = Pose.from_quaternion(sol.position[real_idx], sol.quaternion[real_idx])
+            limits = self.limit_checks(poses)
+        row_of = {int(i): k for k, i in enumerate(real_idx)}
+        out = []
+        for i in range(sol.count):
+            item: dict[str, Any] = {"real": bool(sol.real[i])}
+            if sol.real[i]:
+                item["pose"] = Pose.from_quaternion(sol.position[i], sol.quaternion[i]).to_json()
+            else:
+                item["pose"] = {"position": sol.position[i].tolist(), "quaternion": sol.quaternion[i].tolist()}
+                item["pose_imag"] = {
+                    "position": sol.position_imag[i].tolist(),
+                    "quaternion": sol.quaternion_imag[i].tolist(),
+                }
+                item["imag_norm"] = float(sol.imag_norm[i])
+            item["residual"] = float(sol.residual[i])
+            item["condition"] = float(sol.condition[i])
+            item["certified"] = bool(sol.certified[i])
+            if sol.real[i]:
+                item["limits"] = {k: bool(v[row_of[i]]) for k, v in limits.items()}
+            out.append(item)
+        if sol.complete:
+            status = "ok"
+        else:
+            status = (
+                f"incomplete: {sol.count} of the {sol.generic_count} solutions of a generic {sol.family} "
+                f"platform found and verified ({sol.paths_failed} paths failed"
+            )
+            if sol.paths_at_infinity:
+                status += f", {sol.paths_at_infinity} of them diverged to infinity: a non-generic geometry"
+            status += ")"
+        payload = {
+            "status": status,
+            "joints": np.asarray(joints, dtype=float).tolist(),
+            "family": sol.family,
+            "generic_count": sol.generic_count,
+            "count": sol.count,
+            "real_count": sol.real_count,
+            "solutions": out,
+            "complete": bool(sol.complete),
+            "paths_failed": int(sol.paths_failed),
+            "paths_at_infinity": int(sol.paths_at_infinity),
+            "passes": int(sol.passes),
+        }
+        return payload, bool(sol.complete)
 
 
 def _rodrigues(w: FloatArray) -> FloatArray:

@@ -14,7 +14,9 @@ robot, then makes the result trustworthy (issue #9, deliverable 3):
 2. the distinct regular solutions are counted against the generic count; when
    some are missing (a path that failed or jumped), all paths are tracked
    again through a random complex intermediate instance of the family, with
-   new gamma constants, and the union is kept;
+   new gamma constants, and the union is kept (not when the missing ones are
+   exactly the paths that diverged to ``E = 0`` as ``t -> 1``: those solutions
+   are at infinity for this robot);
 3. optionally (``certify=True``) each solution gets Smale's alpha test
    (Blum, Cucker, Shub and Smale, *Complexity and Real Computation*, ch. 8;
    Hauenstein and Sottile, ACM TOMS 38(4), 2012): for a quadratic system
@@ -93,6 +95,13 @@ class AllSolutions:
         when certification was asked for).
     paths_failed : int
         Paths of the first pass that did not end at a regular solution.
+    paths_at_infinity : int
+        Those of them that diverged towards the exceptional set ``E = 0`` as
+        ``t -> 1`` (ending at ``t > 1 - 1e-3`` with ``|E| < 1e-2 |x|``, the
+        platform position beyond about 100 robot sizes). When the missing
+        solutions are exactly those paths, they are at infinity for this
+        (non-generic) robot and no re-tracking is attempted: it would end there
+        again.
     family : str
         Family whose start system was used.
     generic_count : int
@@ -118,6 +127,7 @@ class AllSolutions:
     generic_count: int
     passes: int = 1
     exact_family: bool = True
+    paths_at_infinity: int = 0
     position_imag: FloatArray = field(default_factory=lambda: np.zeros((0, 3)))
     quaternion_imag: FloatArray = field(default_factory=lambda: np.zeros((0, 4)))
 
@@ -157,6 +167,7 @@ class AllSolutions:
             "solutions": self.solutions,
             "complete": bool(self.complete),
             "paths_failed": int(self.paths_failed),
+            "paths_at_infinity": int(self.paths_at_infinity),
             "family": self.family,
             "generic_count": self.generic_count,
         }
@@ -196,10 +207,11 @@ def _track(
     rng: np.random.Generator,
     options: TrackerOptions | None,
     via: bool,
-) -> tuple[ComplexArray, NDArray[np.int64], NDArray[np.int64]]:
+) -> tuple[ComplexArray, NDArray[np.int64], NDArray[np.int64], FloatArray]:
     """Track the start solutions to every target instance, optionally via random instances.
 
-    Returns endpoints (B N, 8), status (B N,) and instance index (B N,).
+    Returns endpoints (B N, 8), status (B N,), instance index (B N,) and the
+    ``t`` reached on the last leg (B N,).
     """
     nb = targets[0].shape[0]
     n = start.solutions.shape[0]
@@ -216,6 +228,7 @@ def _track(
         )
         legs = [(start.parameters, mid), (mid, targets)]
     alive = np.arange(inst.size)
+    t_end = np.zeros(inst.size)
     for src, dst in legs:
         gamma = np.exp(2j * np.pi * rng.uniform())
         sub = inst[alive] if nb > 1 else None
@@ -223,8 +236,9 @@ def _track(
         res = track_paths(hom.evaluate, x[alive], options)
         x[alive] = res.x
         status[alive] = res.status
+        t_end[alive] = res.t
         alive = alive[res.status == REGULAR]
-    return x, status, inst
+    return x, status, inst, t_end
 
 
 def _refine(
@@ -283,10 +297,11 @@ def _solve_group(
     certify: bool,
     max_retracks: int,
     distinct_tol: float,
+    start: StartSystem | None = None,
 ) -> list[AllSolutions]:
-    """Solve instances (B, ...) that share the family of ``layouts``."""
+    """Solve instances (B, ...) that share the family of ``layouts`` (from ``start``, default the shipped one)."""
     family = layouts[0].family
-    start = load_start_system(family)
+    start = load_start_system(family) if start is None else start
     generic = GENERIC_COUNT[family]
     nb = a.shape[0]
     perms = np.array([lay.permutation for lay in layouts])
@@ -303,14 +318,21 @@ def _solve_group(
 
     found: list[ComplexArray] = [np.zeros((0, 8), dtype=complex) for _ in range(nb)]
     failed = np.zeros(nb, dtype=int)
+    diverged = np.zeros(nb, dtype=int)
     passes = np.zeros(nb, dtype=int)
     todo = np.arange(nb)
     for attempt in range(1 + max_retracks):
         if todo.size == 0:
             break
-        x, status, inst = _track(start, (ta[todo], tb[todo], tl[todo]), rng, options, via=attempt > 0)
+        x, status, inst, t_end = _track(start, (ta[todo], tb[todo], tl[todo]), rng, options, via=attempt > 0)
         if attempt == 0:
-            failed[todo] = np.bincount(inst[status != REGULAR], minlength=todo.size)
+            bad = status != REGULAR
+            failed[todo] = np.bincount(inst[bad], minlength=todo.size)
+            with np.errstate(invalid="ignore"):
+                far = np.linalg.norm(x[:, :4], axis=1) < 1e-2 * np.linalg.norm(x, axis=1)
+            # Diverging as t -> 1 (a solution at infinity), not a failure half-way that a re-track fixes.
+            far &= t_end > 1.0 - 1e-3
+            diverged[todo] = np.bincount(inst[bad & far], minlength=todo.size)
         passes[todo] += 1
         good = status == REGULAR
         x, inst = x[good], todo[inst[good]]
@@ -319,7 +341,9 @@ def _solve_group(
         for i in np.unique(inst):
             both = np.concatenate([found[i], z[inst == i]])
             found[i] = both[distinct_points(both, distinct_tol)]
-        todo = np.array([i for i in todo if found[i].shape[0] < generic], dtype=int)
+        # Re-track where solutions are missing (a path failed or two paths jumped to one
+        # solution), unless every missing one is a path that diverged (deliverable 3).
+        todo = np.array([i for i in todo if found[i].shape[0] + diverged[i] < generic], dtype=int)
 
     results = []
     counts = [f.shape[0] for f in found]
@@ -369,6 +393,7 @@ def _solve_group(
                 certified=cert[order],
                 complete=complete,
                 paths_failed=int(failed[i]),
+                paths_at_infinity=int(diverged[i]),
                 family=family,
                 generic_count=generic,
                 passes=int(passes[i]),
@@ -392,6 +417,7 @@ def forward_kinematics_all_many(
     options: TrackerOptions | None = None,
     coincidence_tol: float = 1e-9,
     distinct_tol: float = 1e-8,
+    start_system: StartSystem | None = None,
 ) -> list[AllSolutions]:
     """:func:`forward_kinematics_all` for a batch of robots (B, 6, 3), (B, 6, 3), (B, 6).
 
@@ -401,12 +427,19 @@ def forward_kinematics_all_many(
     if a.ndim != 3 or b.shape != a.shape or ell.shape != a.shape[:2]:
         raise ValueError(f"expected shapes (B, 6, 3), (B, 6, 3), (B, 6); got {a.shape}, {b.shape}, {ell.shape}")
     rng = np.random.default_rng(seed)
+    if start_system is not None:
+        if start_system.family not in GENERIC_COUNT:
+            raise ValueError(f"start_system.family must be one of {sorted(GENERIC_COUNT)}, got {start_system.family!r}")
+        if family not in ("auto", start_system.family):
+            raise ValueError(f"family={family!r} but start_system is of family {start_system.family!r}")
+        family = start_system.family
     layouts = [_layout_for(a[i], b[i], family, coincidence_tol) for i in range(a.shape[0])]
     out: list[AllSolutions | None] = [None] * a.shape[0]
     for fam in sorted({lay.family for lay in layouts}):
         idx = np.array([i for i, lay in enumerate(layouts) if lay.family == fam])
         group = _solve_group(
-            a[idx], b[idx], ell[idx], [layouts[i] for i in idx], rng, options, certify, max_retracks, distinct_tol
+            a[idx], b[idx], ell[idx], [layouts[i] for i in idx], rng, options, certify, max_retracks, distinct_tol,
+            start_system,
         )
         for i, res in zip(idx, group):
             out[i] = res
@@ -425,6 +458,7 @@ def forward_kinematics_all(
     options: TrackerOptions | None = None,
     coincidence_tol: float = 1e-9,
     distinct_tol: float = 1e-8,
+    start_system: StartSystem | None = None,
 ) -> AllSolutions:
     """Every assembly mode of a Gough-Stewart platform with given leg lengths.
 
@@ -456,6 +490,10 @@ def forward_kinematics_all(
         Relative distance under which attachment points coincide.
     distinct_tol : float
         Relative distance under which two solutions are the same.
+    start_system : StartSystem, optional
+        Start system to track from (e.g. one regenerated by
+        ``python -m parakin.solvers.start_systems``); default: the shipped one
+        of the family. It fixes the family (``family`` must be ``"auto"`` or the same).
 
     Returns
     -------
@@ -488,4 +526,5 @@ def forward_kinematics_all(
         options=options,
         coincidence_tol=coincidence_tol,
         distinct_tol=distinct_tol,
+        start_system=start_system,
     )[0]

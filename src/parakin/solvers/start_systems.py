@@ -15,13 +15,17 @@ transitive and the loops reach every solution. Loops stop when the generic count
 bring nothing new; a different count is an error.
 
 The files are ``parakin/data/<family>_start.npz``; :func:`regenerate` rewrites
-one (exposed by the CLI), :func:`load_start_system` reads one (cached).
+one, :func:`load_start_system` reads one (cached). From a shell::
+
+    python -m parakin.solvers.start_systems --family 6-6 --output 6-6_start.npz
+    python -m parakin.solvers.start_systems            # all families, into parakin/data
 """
 
 from __future__ import annotations
 
 import argparse
 import functools
+import sys
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -29,6 +33,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from parakin.fileio import atomic_path
 from parakin.solvers.homotopy import REGULAR, TrackerOptions, distinct_points, newton
 from parakin.solvers.study import (
     GENERIC_COUNT,
@@ -145,17 +150,24 @@ def start_system_path(family: str) -> Path:
     return DATA_DIR / f"{family}_start.npz"
 
 
-def save_start_system(start: StartSystem, path: Path | str) -> None:
-    """Write a start system to an ``.npz`` file."""
-    np.savez(
-        path,
-        family=np.array(start.family),
-        base_points=start.base_points,
-        platform_points=start.platform_points,
-        leg_lengths_sq=start.leg_lengths_sq,
-        patch=start.patch,
-        solutions=start.solutions,
-    )
+def save_start_system(start: StartSystem, path: Path | str) -> Path:
+    """Write a start system to an ``.npz`` file, atomically (temporary file, then rename).
+
+    The file is written at ``path`` exactly (no ``.npz`` is appended). Returns the path.
+    """
+    out = Path(path)
+    with atomic_path(out) as tmp, open(tmp, "wb") as fh:
+        # A file object: numpy then appends no extension to the temporary name.
+        np.savez(
+            fh,
+            family=np.array(start.family),
+            base_points=start.base_points,
+            platform_points=start.platform_points,
+            leg_lengths_sq=start.leg_lengths_sq,
+            patch=start.patch,
+            solutions=start.solutions,
+        )
+    return out
 
 
 def read_start_system(path: Path | str) -> StartSystem:
@@ -187,27 +199,60 @@ def load_start_system(family: str) -> StartSystem:
     return start
 
 
-def regenerate(family: str, seed: int | None = None, path: Path | str | None = None) -> Path:
+def regenerate(family: str, seed: int | None = None, path: Path | str | None = None, extra_loops: int = 5) -> Path:
     """Generate the start system of ``family`` and write it to package data (or ``path``).
 
-    Returns the path written.
+    ``extra_loops``: monodromy loops run after the generic count is reached
+    (:func:`generate_start_system`).
+
+    Returns the path written. The file is replaced atomically, so a reader never
+    sees a half-written start system.
     """
-    start = generate_start_system(family, seed)
-    out = Path(path) if path is not None else start_system_path(family)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    save_start_system(start, out)
+    start = generate_start_system(family, seed, extra_loops=extra_loops)
+    out = save_start_system(start, Path(path) if path is not None else start_system_path(family))
     load_start_system.cache_clear()
     return out
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: regenerate the start systems of the given families (all by default)."""
-    parser = argparse.ArgumentParser(description="Regenerate Gough-Stewart homotopy start systems")
-    parser.add_argument("families", nargs="*", default=sorted(GENERIC_COUNT), choices=sorted(GENERIC_COUNT))
-    parser.add_argument("--seed", type=int, default=None)
+    """Command line: ``python -m parakin.solvers.start_systems [--family F ...] [--output PATH] [--seed S]``.
+
+    Regenerates the start systems of the given families (all by default) by
+    monodromy and writes them atomically, to the package data directory or, for
+    a single family, to ``--output``. Prints one line per file written (the
+    only module of the library that prints: this is its command-line entry point).
+    """
+    families = sorted(GENERIC_COUNT)
+    parser = argparse.ArgumentParser(
+        prog="python -m parakin.solvers.start_systems",
+        description="Regenerate the Gough-Stewart homotopy start systems by monodromy (issue #9).",
+    )
+    parser.add_argument("families", nargs="*", metavar="FAMILY",
+                        help=f"families to regenerate (same as --family), among {families}")
+    parser.add_argument("--family", "-f", action="append", choices=families, dest="family_opt", default=[],
+                        help="family to regenerate (repeatable; default: all)")
+    parser.add_argument("--output", "-o", type=Path, default=None,
+                        help="file to write (one family only; default: parakin/data/<family>_start.npz)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="random seed (default: the seed of the shipped file of each family)")
+    parser.add_argument("--extra-loops", type=int, default=5,
+                        help="loops after the generic count is reached, which must find nothing new (default 5)")
     args = parser.parse_args(argv)
-    for family in args.families:
-        regenerate(family, args.seed)
+    if args.extra_loops < 0:
+        parser.error(f"--extra-loops must be >= 0, got {args.extra_loops}")
+    bad = [f for f in args.families if f not in GENERIC_COUNT]
+    if bad:
+        parser.error(f"unknown family {bad[0]!r}: choose from {families}")
+    chosen = list(dict.fromkeys([*args.families, *args.family_opt])) or families
+    if args.output is not None and len(chosen) != 1:
+        parser.error(f"--output needs exactly one family, got {chosen}")
+    for family in chosen:
+        try:
+            out = regenerate(family, args.seed, args.output, args.extra_loops)
+        except RuntimeError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+        print(f"{family}: {GENERIC_COUNT[family]} solutions -> {out}")
     return 0
 
 
