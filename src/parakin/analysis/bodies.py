@@ -42,6 +42,7 @@ __all__ = [
     "Mechanism",
     "gough_stewart_framework",
     "gough_stewart_mechanism",
+    "leg_mechanism",
     "mechanism_framework",
 ]
 
@@ -275,11 +276,13 @@ def mechanism_framework(
     uf = _UnionFind(len(names))
     p_all = np.array(pos)
     for mem in members.values():
-        mem_u = sorted(set(mem))
-        for a in range(len(mem_u)):
-            for b in range(a + 1, len(mem_u)):
-                if np.linalg.norm(p_all[mem_u[a]] - p_all[mem_u[b]]) <= merge_tol * scale:
-                    uf.union(mem_u[a], mem_u[b])
+        mem_u = np.array(sorted(set(mem)), dtype=np.int64)
+        if mem_u.size < 2:
+            continue
+        q = p_all[mem_u]
+        close = np.linalg.norm(q[:, None, :] - q[None, :, :], axis=-1) <= merge_tol * scale
+        for a, b in zip(*np.nonzero(np.triu(close, 1))):
+            uf.union(int(mem_u[a]), int(mem_u[b]))
     roots = sorted({uf.find(i) for i in range(len(names))})
     new_id = {r: k for k, r in enumerate(roots)}
     vid = [new_id[uf.find(i)] for i in range(len(names))]
@@ -317,27 +320,35 @@ def mechanism_framework(
     return fw, tuple(vnames)
 
 
-def gough_stewart_mechanism(
-    base_points: ArrayLike, platform_points: ArrayLike, *, tol: float = 1e-9
+def leg_mechanism(
+    base_points: ArrayLike,
+    platform_points: ArrayLike,
+    *,
+    centre: ArrayLike | None = None,
+    tol: float = 1e-9,
 ) -> Mechanism:
-    """Mechanism of a 6-SPS/6-UPS platform with locked legs.
+    """Mechanism of a platform on n locked SPS/UPS legs, optionally on a central spherical joint.
 
     The base and the platform are rigid bodies; each locked leg is a bar
     between its base and platform joint centres (a UPS or SPS leg constrains
     only the distance between them; its spin is not a vertex motion).
     Coincident joint points of one body (6-3, 3-3 geometries) become one
-    point, so legs that share a spherical joint share its vertex.
+    point, so legs that share a spherical joint share its vertex.  ``centre``
+    adds a spherical joint between base and platform (the S-3SPS), which is
+    a vertex shared by both bodies (seed 003 sec. II).
 
     Parameters
     ----------
-    base_points, platform_points : array_like, shape (6, 3)
+    base_points, platform_points : array_like, shape (n, 3)
         Joint centres in the world frame.
     """
     a = np.asarray(base_points, dtype=float)
     b = np.asarray(platform_points, dtype=float)
     for nm, x in (("base_points", a), ("platform_points", b)):
-        if x.shape != (6, 3) or not np.all(np.isfinite(x)):
-            raise ValueError(f"{nm}: expected a finite (6, 3) array, got shape {x.shape}")
+        if x.ndim != 2 or x.shape[1] != 3 or x.shape[0] < 1 or not np.all(np.isfinite(x)):
+            raise ValueError(f"{nm}: expected a finite (n, 3) array, got shape {x.shape}")
+    if a.shape != b.shape:
+        raise ValueError(f"platform_points: shape {b.shape} differs from base_points' {a.shape}")
     scale = max(float(np.ptp(np.vstack([a, b]), axis=0).max()), 1e-300)
     points: dict[str, NDArray[np.float64]] = {}
 
@@ -358,17 +369,32 @@ def gough_stewart_mechanism(
 
     an, bn = unique("a", a), unique("b", b)
     bars = []
-    for i in range(6):
+    for i in range(a.shape[0]):
         if np.linalg.norm(a[i] - b[i]) <= tol * scale:
             raise ValueError(f"leg {i + 1}: base and platform joints coincide (zero leg length)")
         bars.append(Bar(an[i], bn[i]))
+    joints: tuple[Joint, ...] = ()
+    if centre is not None:
+        points["centre"] = np.asarray(centre, dtype=float)
+        joints = (Joint("spherical", "base", "platform", "centre"),)
     return Mechanism(
         3,
         points,
         {"base": tuple(dict.fromkeys(an)), "platform": tuple(dict.fromkeys(bn))},
+        joints=joints,
         bars=tuple(bars),
         ground="base",
     )
+
+
+def gough_stewart_mechanism(
+    base_points: ArrayLike, platform_points: ArrayLike, *, tol: float = 1e-9
+) -> Mechanism:
+    """Mechanism of a 6-SPS/6-UPS platform with locked legs (:func:`leg_mechanism` with six legs)."""
+    for nm, x in (("base_points", base_points), ("platform_points", platform_points)):
+        if np.shape(x) != (6, 3):
+            raise ValueError(f"{nm}: expected a finite (6, 3) array, got shape {np.shape(x)}")
+    return leg_mechanism(base_points, platform_points, tol=tol)
 
 
 def gough_stewart_framework(base_points_world: ArrayLike, platform_points_world: ArrayLike) -> Framework:

@@ -403,6 +403,7 @@ def analyze_rigidity(
     rtol: float = DEFAULT_RTOL,
     normalized: bool = True,
     method: str = "auto",
+    basis: bool = True,
 ) -> RigidityResult:
     """Rank, flexes and verdict of a framework (seed 003 sec. II).
 
@@ -415,6 +416,10 @@ def analyze_rigidity(
         Use the row-normalised rigidity matrix (default; same rank).
     method : {"auto", "dense", "sparse"}
         "auto" is dense up to ``DENSE_LIMIT`` free coordinates.
+    basis : bool
+        Compute ``flex_basis`` (default).  Without it the dense path takes
+        singular values only (several times faster) and ``flex_basis`` is
+        empty, shape (0, n, d); every other field is the same.
     """
     if not rtol > 0 or not np.isfinite(rtol):
         raise ValueError(f"rtol: expected a positive finite number, got {rtol!r}")
@@ -429,10 +434,10 @@ def analyze_rigidity(
     if use_sparse and ncols > t + 2 and mat.shape[0] > 0:
         result = _sparse_analysis(mat, triv, rtol)
     if result is None:
-        result = _dense_analysis(mat.toarray(), triv, rtol)
+        result = _dense_analysis(mat.toarray(), triv, rtol, basis)
     rank, svals, complete, sig_nt, flex_cols, tol = result
     flexes = max(ncols - rank - t, 0)
-    flex_cols = flex_cols[:, :flexes]
+    flex_cols = flex_cols[:, :flexes] if basis else flex_cols[:, :0]
     full = np.zeros((flex_cols.shape[1], framework.n_vertices, framework.dimension))
     free = framework.free_vertices
     full[:, free, :] = flex_cols.T.reshape(-1, free.size, framework.dimension)
@@ -463,17 +468,20 @@ def _complement(basis: NDArray[np.float64], vecs: NDArray[np.float64]) -> NDArra
 
 
 def _dense_analysis(
-    mat: NDArray[np.float64], triv: NDArray[np.float64], rtol: float
+    mat: NDArray[np.float64], triv: NDArray[np.float64], rtol: float, basis: bool = True
 ) -> tuple[int, NDArray[np.float64], bool, float, NDArray[np.float64], float]:
     m, ncols = mat.shape
     if m == 0 or ncols == 0:
         nullb = np.eye(ncols)
         return 0, np.zeros(0), True, 0.0, _complement(triv, nullb), 0.0
-    # Full right basis only when it is not already square (m < ncols).
-    _, s, vt = np.linalg.svd(mat, full_matrices=m < ncols)
+    if basis:
+        # Full right basis only when it is not already square (m < ncols).
+        _, s, vt = np.linalg.svd(mat, full_matrices=m < ncols)
+    else:
+        s = np.linalg.svd(mat, compute_uv=False)
     tol = rtol * s[0]
     rank = int(np.sum(s > tol))
-    flex_cols = _complement(triv, vt[rank:].T)
+    flex_cols = _complement(triv, vt[rank:].T) if basis else np.zeros((ncols, 0))
     # The trivial motions lie in the null space exactly, so the singular
     # values of M on their orthogonal complement are those of M less t zeros.
     t = triv.shape[1]
@@ -527,7 +535,7 @@ def rigidity_rank(
     framework: Framework, *, rtol: float = DEFAULT_RTOL, normalized: bool = True
 ) -> int:
     """Numerical rank of the rigidity matrix (pinned columns removed)."""
-    return analyze_rigidity(framework, rtol=rtol, normalized=normalized).rank
+    return analyze_rigidity(framework, rtol=rtol, normalized=normalized, basis=False).rank
 
 
 def infinitesimal_flexes(framework: Framework, *, rtol: float = DEFAULT_RTOL) -> NDArray[np.float64]:
@@ -543,7 +551,7 @@ def rigidity_report(framework: Framework, *, rtol: float = DEFAULT_RTOL) -> dict
     coordinates, in decreasing order (only the smallest ones for frameworks
     above ``DENSE_LIMIT`` free coordinates).
     """
-    r = analyze_rigidity(framework, rtol=rtol)
+    r = analyze_rigidity(framework, rtol=rtol, basis=False)
     return {
         "rank": int(r.rank),
         "full_rank": bool(r.full_rank),

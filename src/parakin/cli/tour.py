@@ -29,7 +29,7 @@ def tour_command(
     entries: list[dict[str, Any]] = []
     for name in catalog.names():
         robot = robot_from(name)
-        if robot.kind is not RobotKind.HOLONOMIC:
+        if robot.kind is not RobotKind.HOLONOMIC or robot.task_space is TaskSpace.PLANAR:
             continue
         sweep = "orientation" if robot.task_space is TaskSpace.SO3 else "position"
         result = run_workspace(robot, sweep, resolution, 0.01)

@@ -7,6 +7,7 @@ from parakin.robots import (  # noqa: F401  (registration)
     linapod,
     ns2ups_file,
     nspu,
+    redundant,
     schoenflies_robot,
     spherical,
 )

@@ -29,17 +29,30 @@ P6 P7 (ternary), P the centroid of b1, b2, b3 (spatial) and of b1..b4
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from pydantic import Field, field_validator, model_validator
 
 from parakin.analysis.bodies import Bar, Joint, Mechanism, mechanism_framework
 from parakin.analysis.rigidity import DEFAULT_RTOL, Framework, analyze_rigidity
 from parakin.analysis.unreduced import unreduced_measures, unreduced_system
+from parakin.geometry.pose import Pose, TaskSpace
+from parakin.geometry.rotations import so3_exp
+from parakin.model import registry
+from parakin.model.errors import InputError
+from parakin.model.poses import parse_pose
+from parakin.model.schema import PoseSpec, RobotFile
+from parakin.robots.protocols import ForwardKinematics, InverseKinematics, RobotKind, rotational_mask
 
 __all__ = [
+    "ACTUATORS",
     "EXAMPLE_C_SINGULAR_X",
+    "JACOBIAN_SINGULAR_TOL",
+    "RedundantFile",
+    "RedundantRobot",
     "ROBOT_NAMES",
     "ROBOT_POINTS",
     "example_a_exact_points",
@@ -50,6 +63,7 @@ __all__ = [
     "jacobian_binary",
     "jacobian_spatial",
     "jacobian_ternary",
+    "planar_workspace",
     "jacobian_measures",
     "robot_framework",
     "robot_mechanism",
@@ -330,7 +344,7 @@ def singularity_report(
     mech = robot_mechanism(robot_name, q)
     um = unreduced_measures(unreduced_system(mech))
     fw, _ = mechanism_framework(mech)
-    rr = analyze_rigidity(fw, rtol=rtol)
+    rr = analyze_rigidity(fw, rtol=rtol, basis=False)
     det_f = float(det)
     return {
         "jacobian": {
@@ -487,3 +501,445 @@ def example_c_path(x_values: ArrayLike | None = None) -> tuple[NDArray[np.float6
             pts[k] = np.array([x + (bx - start["b1"][0]), by])
         path.append({k: pts[k] for k in ROBOT_POINTS["redundant-planar-binary"]})
     return xs, path
+
+
+# ------------------------------------------------------------ verdicts
+
+
+JACOBIAN_SINGULAR_TOL = 1e-8
+"""``1/kappa(J)`` at or below this counts as the eliminated Jacobian calling the configuration singular."""
+
+
+def singularity_verdict(report: Mapping[str, Mapping[str, Any]], *, jacobian_tol: float = JACOBIAN_SINGULAR_TOL) -> dict[str, bool]:
+    """Compare the Jacobian's verdict with the rigidity matrix's (seed 003 sec. V).
+
+    ``jacobian_singular``: ``1/kappa(J) <= jacobian_tol`` (or J cannot be
+    formed); ``rigidity_singular``: the framework flexes (rank below S(n, d),
+    sec. II); ``false_positive``: the Jacobian says singular, the rigidity
+    matrix does not (sec. V-A); ``false_negative``: the reverse (sec. V-B, V-C).
+    """
+    jac = report["jacobian"]["inverse_condition"] <= jacobian_tol or report["jacobian"]["determinant"] is None
+    rig = bool(report["rigidity"]["singular"])
+    return {
+        "jacobian_singular": bool(jac),
+        "rigidity_singular": rig,
+        "false_positive": bool(jac and not rig),
+        "false_negative": bool(rig and not jac),
+    }
+
+
+# ------------------------------------------------------------ robots
+
+ACTUATORS: dict[str, tuple[tuple[str, str], ...]] = {
+    "redundant-planar-ternary": (("p1", "p6"), ("p2", "p7"), ("p4", "p6"), ("p5", "p7")),
+    "redundant-spatial": (
+        ("a1_1", "s1"), ("a1_2", "s1"), ("a2_1", "s2"), ("a2_2", "s2"), ("a3_1", "s3"), ("a3_2", "s3"),
+        ("a4", "b2"), ("a5", "b3"), ("a6", "b1"),
+    ),
+    "redundant-planar-binary": (("a1", "b1"), ("a2", "b2"), ("s", "b3"), ("s", "b4")),
+}
+"""Actuated prismatic joints (point pairs); the joint coordinates are their lengths."""
+
+PLATFORM_POINTS: dict[str, tuple[str, ...]] = {
+    "redundant-planar-ternary": ("p6", "p7"),
+    "redundant-spatial": ("b1", "b2", "b3"),
+    "redundant-planar-binary": ("b1", "b2", "b3", "b4"),
+}
+_SPATIAL_SLIDERS = ("s1", "s2", "s3")
+
+
+def reference_point(robot_name: str, points: Mapping[str, NDArray[np.float64]]) -> NDArray[np.float64]:
+    """P_e / P of the task coordinates (not given by seed 003; our choice, see the module docstring)."""
+    names = PLATFORM_POINTS[robot_name]
+    return sum(points[n] for n in names) / len(names)
+
+
+class RedundantFile(RobotFile):
+    """Schema of a ``redundant-*`` robot file: the home configuration by its joint points.
+
+    ``points`` maps the joint-point names of seed 003 (see :data:`ROBOT_POINTS`)
+    to coordinates in the file's length unit.  A pose moves the platform
+    rigidly from this home (position = the reference point, orientation
+    relative to home) with the redundant variable held: the ternary link
+    (P4, P5) and the binary link's joint S stay where they are at home; the
+    spatial robot's S_i stays on the line from B_i to the midpoint of
+    A_i1 A_i2 at its home distance from B_i (the rule of seed 003 sec. V-B).
+    """
+
+    points: dict[str, list[float]]
+    characteristic_length: float | None = Field(default=None, gt=0.0)
+    home: PoseSpec | None = None
+
+    @field_validator("architecture")
+    @classmethod
+    def _known(cls, value: str) -> str:
+        if value not in ROBOT_POINTS:
+            raise ValueError(f"expected one of {list(ROBOT_NAMES)}, got {value!r}")
+        return value
+
+    @model_validator(mode="after")
+    def _points_match(self) -> "RedundantFile":
+        validate_points(self.architecture, self.points)
+        return self
+
+
+@dataclass(frozen=True, eq=False)
+class RedundantRobot:
+    """A kinematically redundant robot of seed 003 Fig. 2 (holonomic, redundant variable held).
+
+    ``inverse_kinematics`` gives the actuator lengths of a pose,
+    ``inverse_jacobian`` their rates per platform twist (at the reference
+    point) with the redundant variable held; :meth:`singularity_report` adds the
+    eliminated Jacobian (eqs. (14), (32), (41)), the unreduced system and the
+    rigidity matrix, the three tests of seed 003 sec. V.
+    """
+
+    name: str
+    architecture: str
+    description: str
+    reference: str
+    home_points: Mapping[str, NDArray[np.float64]]
+    characteristic_length: float
+    home: Pose
+    source: Mapping[str, Any]
+
+    kind = RobotKind.HOLONOMIC
+
+    @property
+    def task_space(self) -> TaskSpace:  # type: ignore[override]
+        return TaskSpace.SE3 if _DIMENSION[self.architecture] == 3 else TaskSpace.PLANAR
+
+    @property
+    def dimension(self) -> int:
+        return _DIMENSION[self.architecture]
+
+    @property
+    def dof(self) -> int:
+        return self.task_space.dimension
+
+    @property
+    def n_joints(self) -> int:
+        return len(ACTUATORS[self.architecture])
+
+    @property
+    def _local(self) -> dict[str, NDArray[np.float64]]:
+        """Platform points in the platform frame (home reference point, home orientation)."""
+        ref = reference_point(self.architecture, self.home_points)
+        return {n: self.home_points[n] - ref for n in PLATFORM_POINTS[self.architecture]}
+
+    def _rotation(self, pose: Pose) -> NDArray[np.float64]:
+        rot = pose.rotation
+        return rot[..., :2, :2] if self.dimension == 2 else rot
+
+    def configuration(self, pose: Pose) -> dict[str, NDArray[np.float64]]:
+        """All joint points at ``pose`` (batched): the map from task pose to seed 003's points."""
+        d = self.dimension
+        if pose.position is None or pose.position.shape[-1] != d:
+            raise ValueError(f"pose: expected a {self.task_space.value} pose")
+        rot = self._rotation(pose)
+        shape = pose.shape
+        out = {n: np.broadcast_to(p, shape + (d,)).copy() for n, p in self.home_points.items()}
+        for n, b in self._local.items():
+            out[n] = pose.position + np.einsum("...ij,j->...i", rot, b)
+        if self.architecture == "redundant-spatial":
+            for i in (1, 2, 3):
+                b = out[f"b{i}"]
+                m = 0.5 * (self.home_points[f"a{i}_1"] + self.home_points[f"a{i}_2"])
+                out[f"s{i}"] = b + self._slider_offsets[i - 1] * _unit(m - b)
+        return out
+
+    @property
+    def _slider_offsets(self) -> tuple[float, float, float]:
+        """|S_i B_i| at home (the binary links of the redundant legs)."""
+        return tuple(float(np.linalg.norm(self.home_points[f"s{i}"] - self.home_points[f"b{i}"])) for i in (1, 2, 3))
+
+    def inverse_kinematics(self, pose: Pose) -> InverseKinematics:
+        """Actuator lengths ``|x - y|`` of the pairs in :data:`ACTUATORS` at ``pose``."""
+        pts = self.configuration(pose)
+        joints = np.stack([np.linalg.norm(pts[a] - pts[b], axis=-1) for a, b in ACTUATORS[self.architecture]], -1)
+        return InverseKinematics(joints=joints, reachable=np.all(joints > 0, axis=-1), details={})
+
+    def _point_rates(self, pose: Pose) -> dict[str, NDArray[np.float64]]:
+        """d(point)/d(twist) for every moving point, shape (..., d, dof); absent = fixed."""
+        d = self.dimension
+        pts = self.configuration(pose)
+        rates: dict[str, NDArray[np.float64]] = {}
+        for n in PLATFORM_POINTS[self.architecture]:
+            r = pts[n] - pose.position
+            eye = np.broadcast_to(np.eye(d), r.shape[:-1] + (d, d))
+            if d == 2:
+                rot_col = (r @ _E.T)[..., None]  # omega E r
+            else:
+                rot_col = -_cross_matrices(r)  # omega x r = -[r]x omega
+            rates[n] = np.concatenate([eye, rot_col], -1)
+        if self.architecture == "redundant-spatial":
+            for i in (1, 2, 3):
+                b = pts[f"b{i}"]
+                m = 0.5 * (self.home_points[f"a{i}_1"] + self.home_points[f"a{i}_2"])
+                dist = np.linalg.norm(m - b, axis=-1)
+                u = (m - b) / dist[..., None]
+                # s = b + l u(b): ds/db = I - (l / |m - b|) (I - u u^T).
+                proj = np.eye(3) - u[..., :, None] * u[..., None, :]
+                ds_db = np.eye(3) - (self._slider_offsets[i - 1] / dist)[..., None, None] * proj
+                rates[f"s{i}"] = ds_db @ rates[f"b{i}"]
+        return rates
+
+    def inverse_jacobian(self, pose: Pose, ik: InverseKinematics | None = None) -> NDArray[np.float64]:
+        """``q_dot = J t`` with the redundant variable held, shape (..., n_joints, dof).
+
+        Row of actuator (x, y): ``u^T (dx/dt - dy/dt)`` with ``u = (x - y)/|x - y|``;
+        ``t = (v, omega)`` at the reference point.  Not the eliminated J of
+        eqs. (14), (32), (41), which maps the other way (see :func:`jacobian`).
+        """
+        pts = self.configuration(pose)
+        rates = self._point_rates(pose)
+        zero = np.zeros(pose.shape + (self.dimension, self.dof))
+        rows = []
+        for a, b in ACTUATORS[self.architecture]:
+            u = _unit(pts[a] - pts[b])
+            rows.append(np.einsum("...i,...ij->...j", u, rates.get(a, zero) - rates.get(b, zero)))
+        return np.stack(rows, -2)
+
+    def forward_kinematics(
+        self, joints: NDArray, guess: Pose | None = None, *, tol: float = 1e-12, max_iter: int = 50
+    ) -> ForwardKinematics:
+        """Damped Gauss-Newton on the pose: minimise ``|q(pose) - joints|^2`` (n_joints >= dof)."""
+        target = np.asarray(joints, dtype=float)
+        if target.shape[-1:] != (self.n_joints,):
+            raise ValueError(f"joints must have shape (..., {self.n_joints}), got {target.shape}")
+        shape = target.shape[:-1]
+        guess = guess or self.home
+        d = self.dimension
+        position = np.broadcast_to(guess.position, shape + (d,)).copy()
+        rotation = np.broadcast_to(guess.rotation, shape + (3, 3)).copy()
+        iterations = np.zeros(shape, dtype=int)
+        scale = self.characteristic_length
+        mask = rotational_mask(self.task_space)
+        colscale = np.where(mask, 1.0 / scale, 1.0)
+        for _ in range(max_iter):
+            pose = self._pose(position, rotation)
+            residual = self.inverse_kinematics(pose).joints - target
+            active = np.max(np.abs(residual), axis=-1) > tol * scale
+            if not np.any(active):
+                break
+            jac = self.inverse_jacobian(pose) * colscale
+            jt = np.swapaxes(jac, -1, -2)
+            normal = jt @ jac + 1e-12 * np.eye(self.dof)
+            step = -np.linalg.solve(normal, (jt @ residual[..., None]))[..., 0] * colscale
+            step = np.where(active[..., None], step, 0.0)
+            iterations += active
+            position = position + step[..., :d]
+            if d == 2:
+                c, s = np.cos(step[..., 2]), np.sin(step[..., 2])
+                rz = np.zeros(shape + (3, 3))
+                rz[..., 0, 0], rz[..., 0, 1], rz[..., 1, 0], rz[..., 1, 1], rz[..., 2, 2] = c, -s, s, c, 1.0
+                rotation = rz @ rotation
+            else:
+                rotation = so3_exp(step[..., 3:]) @ rotation
+        pose = self._pose(position, rotation)
+        residual = np.max(np.abs(self.inverse_kinematics(pose).joints - target), axis=-1)
+        return ForwardKinematics(pose, residual <= tol * scale, residual, iterations)
+
+    def _pose(self, position: NDArray[np.float64], rotation: NDArray[np.float64]) -> Pose:
+        if self.dimension == 2:
+            return Pose.planar(position, np.arctan2(rotation[..., 1, 0], rotation[..., 0, 0]))
+        return Pose(position, rotation)
+
+    def limit_checks(self, pose: Pose, ik: InverseKinematics | None = None) -> dict[str, NDArray[np.bool_]]:
+        """``stroke``: every actuator length is positive (the files give no strokes)."""
+        ik = ik or self.inverse_kinematics(pose)
+        return {"stroke": np.all(ik.joints > 0, axis=-1)}
+
+    def mechanism(self, pose: Pose) -> Mechanism:
+        """Body-and-joint description at one pose (actuators locked)."""
+        return robot_mechanism(self.architecture, _single(self.configuration(pose)))
+
+    def framework(self, pose: Pose) -> tuple[Framework, tuple[str, ...]]:
+        """Bar-and-joint framework at one pose (seed 003 sec. II) and its vertex names."""
+        return robot_framework(self.architecture, _single(self.configuration(pose)))
+
+    def singularity_points_report(self, points: Mapping[str, Any], *, rtol: float = DEFAULT_RTOL) -> dict[str, Any]:
+        """:func:`singularity_report` of a configuration given by its joint points, with the verdict."""
+        rep: dict[str, Any] = dict(singularity_report(self.architecture, points, rtol=rtol))
+        rep["verdict"] = singularity_verdict(rep)
+        return rep
+
+    def singularity_report(self, pose: Pose, characteristic_length: float | None = None) -> dict[str, Any]:
+        """Payload of ``parakin singularity`` (hook of :mod:`parakin.robots.protocols`).
+
+        ``"configuration"``: the joint points at ``pose``; ``"measures"``: the
+        generic keys (``determinant``, ``inverse_condition``,
+        ``min_singular_value``, ``characteristic_length``) of the homogenised
+        eliminated Jacobian of eqs. (14)/(32)/(41), plus ``"jacobian"``,
+        ``"unreduced"``, ``"rigidity"`` and ``"verdict"``
+        (:func:`singularity_report`, :func:`singularity_verdict`).
+        """
+        # Imported here: parakin.analysis.singularity imports parakin.robots (cycle at import time).
+        from parakin.analysis.singularity import jacobian_measures as homogenised_measures
+
+        length = self.characteristic_length if characteristic_length is None else float(characteristic_length)
+        pts = _single(self.configuration(pose))
+        jac = jacobian(self.architecture, pts)
+        generic = homogenised_measures(jac, rotational_mask(self.task_space), length).to_json()
+        rep = self.singularity_points_report(pts)
+        return {"configuration": {k: v.tolist() for k, v in pts.items()}, "measures": {**generic, **rep}}
+
+    def scene(self, frames: int = 21) -> dict[str, Any]:
+        """3-D scene hook of the report: the platform translated along x through home (redundant variable held).
+
+        Points are every joint point (z = 0 for the planar robots); segments
+        the actuators and the rigid links (base outline, ternary / binary
+        link, platform outline, the spatial robot's links S_i B_i).
+        """
+        n = max(int(frames), 1)
+        offsets = np.linspace(-0.2, 0.2, n) * self.characteristic_length if n > 1 else np.zeros(1)
+        d = self.dimension
+        shift = np.zeros((n, d))
+        shift[:, 0] = offsets
+        pos = self.home.position + shift
+        pose = Pose.planar(pos, np.zeros(n)) if d == 2 else Pose(pos, np.broadcast_to(np.eye(3), (n, 3, 3)))
+        pts = self.configuration(pose)
+
+        def lift(a: NDArray[np.float64]) -> NDArray[np.float64]:
+            return a if d == 3 else np.concatenate([a, np.zeros(a.shape[:-1] + (1,))], -1)
+
+        names = list(ROBOT_POINTS[self.architecture])
+        plat = list(PLATFORM_POINTS[self.architecture])
+        links = [(a, b) for a, b in zip(plat, plat[1:] + plat[:1])] if len(plat) > 2 else [tuple(plat)]
+        links += {
+            "redundant-planar-ternary": [("p3", "p4"), ("p4", "p5"), ("p5", "p3")],
+            "redundant-planar-binary": [("a3", "s")],
+            "redundant-spatial": [(f"s{i}", f"b{i}") for i in (1, 2, 3)],
+        }[self.architecture]
+        out = []
+        for k in range(n):
+            point_arr = np.stack([lift(pts[m][k]) for m in names])
+            act = np.stack([[lift(pts[a][k]), lift(pts[b][k])] for a, b in ACTUATORS[self.architecture]])
+            body = np.stack([[lift(pts[a][k]), lift(pts[b][k])] for a, b in links])
+            out.append({"label": f"dx = {offsets[k]:+.3f} m", "points": {"joint points": point_arr},
+                        "segments": {"actuators": act, "links": body}})
+        return {"frames": out, "slider": "platform translation along x (redundant variable held)",
+                "note": "Joint points of seed 003; the redundant variable is held as in the pose convention."}
+
+    def describe(self) -> dict[str, Any]:
+        """What ``parakin show`` prints (SI units)."""
+        return {
+            "name": self.name,
+            "architecture": self.architecture,
+            "kind": self.kind.value,
+            "task_space": self.task_space.value,
+            "dof": self.dof,
+            "description": self.description,
+            "reference": self.reference,
+            "units": {"length": "m", "angle": "rad"},
+            "points": {k: v.tolist() for k, v in self.home_points.items()},
+            "actuators": [list(p) for p in ACTUATORS[self.architecture]],
+            "platform_point_names": list(PLATFORM_POINTS[self.architecture]),
+            "characteristic_length": self.characteristic_length,
+            "home": self.home.to_json(),
+        }
+
+
+def _cross_matrices(r: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Batched [r]_x."""
+    z = np.zeros(r.shape[:-1])
+    return np.stack(
+        [np.stack([z, -r[..., 2], r[..., 1]], -1), np.stack([r[..., 2], z, -r[..., 0]], -1),
+         np.stack([-r[..., 1], r[..., 0], z], -1)], -2
+    )
+
+
+def _single(points: Mapping[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
+    if next(iter(points.values())).ndim != 1:
+        raise ValueError("pose: one pose expected (no batch axes)")
+    return dict(points)
+
+
+def build(desc: RedundantFile) -> RedundantRobot:
+    """The robot of a validated ``redundant-*`` file (SI units)."""
+    ls, angle = desc.length_scale(), desc.angle_scale()
+    pts = {k: np.asarray(v, dtype=float) * ls for k, v in validate_points(desc.architecture, desc.points).items()}
+    for v in pts.values():
+        v.setflags(write=False)
+    arch = desc.architecture
+    ref = reference_point(arch, pts)
+    if desc.characteristic_length is not None:
+        length = desc.characteristic_length * ls
+    else:
+        length = float(np.sqrt(np.mean([np.sum((pts[n] - ref) ** 2) for n in PLATFORM_POINTS[arch]])))
+    task = TaskSpace.SE3 if _DIMENSION[arch] == 3 else TaskSpace.PLANAR
+    home_json = {"position": ref.tolist()} if desc.home is None else desc.home.as_json(ls, angle)
+    try:
+        home = parse_pose(home_json, task, "home")
+    except InputError as exc:
+        raise ValueError(str(exc)) from None
+    return RedundantRobot(
+        name=desc.name,
+        architecture=arch,
+        description=desc.description,
+        reference=desc.reference,
+        home_points=pts,
+        characteristic_length=length,
+        home=home,
+        source=desc.model_dump(),
+    )
+
+
+for _name, _summary in (
+    ("redundant-planar-ternary", "planar kinematically redundant robot with a ternary link (seed 003 Fig. 3)"),
+    ("redundant-spatial", "spatial redundant robot, three redundant and three UPS legs (seed 003 Fig. 4)"),
+    ("redundant-planar-binary", "planar kinematically redundant robot with a binary link (seed 003 Fig. 5)"),
+):
+    registry.register(_name, RedundantFile, build, _summary)
+
+
+def planar_workspace(robot: RedundantRobot, request: Any) -> dict[str, Any]:
+    """Workspace sweep of the planar redundant robots (a ``register_workspace`` hook).
+
+    A constant-orientation x-y grid (``request.resolution`` per axis, home
+    +- 2 characteristic lengths, phi of the home pose or ``options["pose"]``)
+    with the redundant variable held; constraints ``reachable``, ``stroke``
+    (positive actuator lengths) and ``singularity`` (inverse condition of the
+    homogenised actuator Jacobian, redundant variable held, at least
+    ``request.singularity_threshold``).  Batched over the grid.  Returns
+    ``{"summary": ...}`` with the keys of ``parakin workspace``.
+    """
+    from datetime import datetime, timezone
+
+    from parakin import __version__
+    from parakin.analysis.singularity import singularity_measures
+
+    if robot.dimension != 2:
+        raise InputError(f"{robot.name}: the planar sweep is for the planar robots")
+    options = dict(getattr(request, "options", {}) or {})
+    phi = 0.0 if robot.home.phi is None else float(robot.home.phi)
+    if options.get("pose"):
+        phi = float(parse_pose(options["pose"], TaskSpace.PLANAR, "--pose").phi)
+    n = int(request.resolution)
+    half = 2.0 * robot.characteristic_length
+    cx, cy = robot.home.position
+    ax = np.linspace(cx - half, cx + half, n)
+    ay = np.linspace(cy - half, cy + half, n)
+    gx, gy = np.meshgrid(ax, ay, indexing="ij")
+    pose = Pose.planar(np.stack([gx, gy], -1), np.full(gx.shape, phi))
+    ik = robot.inverse_kinematics(pose)
+    checks = {"reachable": ik.reachable, **robot.limit_checks(pose, ik)}
+    checks["singularity"] = singularity_measures(robot, pose).inverse_condition >= request.singularity_threshold
+    feasible = np.logical_and.reduce(list(checks.values()))
+    cell = (ax[1] - ax[0]) * (ay[1] - ay[0]) if n > 1 else 0.0
+    summary = {
+        "robot": robot.name,
+        "sweep": "constant-orientation",
+        "grid": {k: {"min": float(a[0]), "max": float(a[-1]), "count": int(a.size)} for k, a in (("x", ax), ("y", ay))},
+        "points": int(feasible.size),
+        "satisfied": {k: int(np.count_nonzero(v)) for k, v in checks.items()},
+        "feasible": int(np.count_nonzero(feasible)),
+        "feasible_fraction": float(np.count_nonzero(feasible) / feasible.size),
+        "feasible_measure": float(np.count_nonzero(feasible) * cell),
+        "measure_unit": "m^2",
+        "parameters": {"phi": phi, "singularity_threshold": float(request.singularity_threshold),
+                       "characteristic_length": robot.characteristic_length},
+        "parakin_version": __version__,
+        "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+    }
+    return {"summary": summary}
