@@ -12,8 +12,10 @@
 #   (home_state, leg-line inverse condition ~0.30 at z ~ 350 mm, found by a random search);
 # - home: the assembly mode of home_state reached by Newton from (0, 0, 350 mm), identity
 #   orientation (so it is reachable: its inverse kinematics contains home_state);
-# - parking_state: all housings on rack II, none at the crossing (sec. 2.3), a non-singular
-#   one among those that assemble from home (inverse condition ~0.095).
+# - no parking_state: from home_state the rack-I housings (hooks -6, -5, +5) can never reach the
+#   crossing (bringing one there pushes another off the +-10-hook guide), so no all-on-rack-II
+#   state is reachable from home; the parking strategy builds its own parking state from the start.
+#   The Fig. 2.3 states of parakin.examples.linapod do assemble and move freely.
 name: linapod
 architecture: linapod
 description: One-motor 6-PUS linapod (racks and hooked housings), pitch 40 mm, guides +-400 mm.
@@ -35,8 +37,6 @@ platform_points:
 leg_lengths: [450, 474, 434, 336, 325, 301]
 home_state:
   housings: [[II, 6], [I, -6], [I, 5], [II, -2], [I, -5], [II, -7]]
-parking_state:
-  housings: [[II, -9], [II, 3], [II, 6], [II, -7], [II, 5], [II, -8]]
 home:
   position: [0.129381402146, -0.305710822514, 349.856675880991]
   quaternion: [0.999999503065931, -0.000668733149782, 0.000526067657162, 0.000519535067728]

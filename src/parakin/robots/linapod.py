@@ -439,6 +439,24 @@ class Linapod:
             "singularity_measure": measure.tolist(),
         }
 
+    def inverse_kinematics_report(self, pose: Pose) -> tuple[dict[str, Any], bool]:
+        """The ``parakin ik`` payload: the housing arrangements of ``pose`` (thesis sec. 2.3).
+
+        Keys ``"status"`` (``"ok"`` when at least one non-singular state
+        survives, else ``"unreachable: ..."`` naming the first filter that left
+        nothing), ``"pose"`` and ``"arrangements"`` (``"counts"`` after each
+        filter of :data:`parakin.robots.linapod_ik.FILTERS`, ``"states"``,
+        ``"singularity_measures"``, ``"rounding"``). ``ok`` is True when a state
+        survives.
+        """
+        from parakin.robots.linapod_ik import FILTERS, arrangements, arrangements_to_json
+
+        result = arrangements(self, pose)
+        empty = next((key for key in FILTERS if result.counts[key] == 0), None)
+        status = "ok" if empty is None else f"unreachable: no housing arrangement passes the {empty!r} filter"
+        payload = {"status": status, "pose": pose.to_json(), "arrangements": arrangements_to_json(result)}
+        return payload, empty is None
+
     def describe(self) -> dict[str, Any]:
         """The validated description in SI units (what ``parakin show`` prints)."""
         out: dict[str, Any] = {
