@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(VENV)/bin/parakin tour --output out
+	$(VENV)/bin/parakin report --output out/report
 
 test: $(STAMP)
 	$(PY) -m pytest src tests

@@ -168,14 +168,26 @@ def jacobian_command(robot: RobotArg, pose: PoseOpt, as_json: JsonOpt = False) -
 @handles_input_errors
 def singularity_command(
     robot: RobotArg,
-    pose: PoseOpt,
+    pose: Annotated[Optional[str], typer.Option("--pose", help="Pose: JSON or @file.json (see docs/cli.md).")] = None,
     characteristic_length: Annotated[
         Optional[float], typer.Option(help="Length (m) homogenising rotational columns (default: the robot's).")
     ] = None,
+    points: Annotated[
+        Optional[str], typer.Option("--points", help="Redundant robots: one configuration {point: coordinates} (file or JSON).")
+    ] = None,
+    path: Annotated[Optional[str], typer.Option("--path", help="Redundant robots: a JSON list of configurations.")] = None,
+    plot: Annotated[Optional[Path], typer.Option("--plot", help="With --path: PNG of the measures along the path.")] = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Determinant, inverse condition number and smallest singular value of the homogenised Jacobian."""
     r = robot_from(robot)
+    if points is not None or path is not None:
+        from parakin.cli.rigidity import points_payload
+
+        emit(points_payload(r, points, path, plot), r.name, as_json, print_mapping)
+        return
+    if pose is None:
+        fail_input("--pose is required (or --points/--path for the redundant robots)")
     if characteristic_length is not None and not characteristic_length > 0:
         fail_input(f"--characteristic-length must be positive, got {characteristic_length}")
     p = parse_pose(pose, r.task_space)
@@ -193,6 +205,8 @@ from parakin.cli import controllability as _controllability  # noqa: E402,F401  
 from parakin.cli import dynamics as _dynamics  # noqa: E402,F401  (registers `cycle`)
 from parakin.cli import examples as _examples  # noqa: E402,F401  (registers `examples`)
 from parakin.cli import plan as _plan  # noqa: E402,F401  (registers `plan`)
+from parakin.cli import report as _report  # noqa: E402,F401  (registers `report`)
+from parakin.cli import rigidity as _rigidity  # noqa: E402,F401  (registers `rigidity`)
 from parakin.cli import tour as _tour  # noqa: E402,F401  (registers `tour`)
 from parakin.cli import workspace as _workspace  # noqa: E402,F401  (registers `workspace`)
 

@@ -24,7 +24,8 @@ its own measures or outputs never edits the CLI):
 * ``forward_kinematics_all_report(joints) -> (dict, ok)`` -- ``parakin fk --all``;
 * ``inverse_kinematics_report(pose) -> (dict, ok)`` -- ``parakin ik`` for families
   whose inverse kinematics is not one joint vector (the linapod's arrangements);
-* ``controllability_report(pose) -> dict`` -- ``parakin controllability``.
+* ``controllability_report(pose) -> dict`` -- ``parakin controllability``;
+* ``scene(frames) -> dict`` -- the 3-D view of ``parakin report`` (see :mod:`parakin.report.scene`).
 """
 
 from __future__ import annotations
