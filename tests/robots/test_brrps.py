@@ -114,44 +114,76 @@ def test_inverse_jacobian_by_finite_differences(robot):
         assert np.allclose((f(plus) - f(minus)) / (2 * eps), jac[:, k], atol=1e-7)
 
 
+def _fold_and_other_branch(robot):
+    """A constructed two-branch case of the 2RS-2US (legs 1, 2 locked at their home planes).
+
+    Tracking from home along ``l_home + s (1, -1, 0, 0)`` stops at a fold (the leg-length image
+    of a singularity): the last tracked pose ``P`` is close to it. Walking from ``P`` on the mode
+    manifold along the kernel of the leg Jacobian (leg lengths change only to second order, the
+    determinant of the closure Jacobian to first) crosses ``det = 0`` to a pose ``M`` of the
+    other assembly branch. Returns (mode, fold track, P, M, determinants along the walk).
+    """
+    from parakin.planning.maneuvers import via_pose
+
+    mode = robot.mode((0, 1))
+    scale = robot.characteristic_length
+    h = np.array([1, 1, 1, 1 / scale, 1 / scale, 1 / scale])
+    l0 = robot.legs(robot.home)[0]
+    fold = mode.track(robot.home, l0, l0 + 0.3 * np.array([1.0, -1.0, 0.0, 0.0]), 300)
+    last = int(fold.failed_at) - 1
+    pose = fold.poses[last]
+    direction, dets = None, []
+    for _ in range(20):
+        jac = mode.full_jacobian(pose) * h
+        tangent = np.linalg.svd(jac[4:])[2][2:].T
+        kernel = tangent @ np.linalg.svd(jac[:4] @ tangent)[2][-1]
+        direction = kernel if direction is None or kernel @ direction > 0 else -kernel
+        p, rot = brrps._twist_update(pose.position, pose.rotation, 0.002 * direction, scale)
+        pose, ok, _ = via_pose(robot, Pose(p, rot), (0, 1), mode.locked_angles, (), np.zeros(0))
+        assert ok
+        dets.append(np.linalg.det(mode.full_jacobian(pose)))
+    return mode, fold, fold.poses[last], pose, np.array(dets)
+
+
 def test_branch_jump_detected_across_singularity(robot):
-    """A leg-length path between two poses on opposite sides of a singular surface of the
-    2RS-2US structure cannot be tracked on one branch: the tracker must flag it (sec. 3.3)."""
-    mode0 = robot.mode("locked-2-4")
-    base = sample_poses(robot, 1, seed=11)[0]
+    """Sec. 3.3: "the system reaches a different solution from the expected one" -- deterministic case.
 
-    def pose_at(s):
-        return Pose(base.position + np.array([s, 0.0, 0.0]), base.rotation)
+    (1) Past the fold the tracker fails at the first sample beyond it and keeps the last good pose,
+    which is near-singular. (2) ``M`` (other branch, by the sign of det) and the end ``M'`` of the
+    straight leg-length path from home to ``l(M)`` have the same leg lengths and locked planes but
+    are different assembly modes: the tracker stays on home's branch (no false jump) and the
+    maneuver end check of Alg. 3.1 (distance to the expected pose > ``end_tol L``) is what rejects
+    such a path ("changed branch"). (3) Alg. 3.1 from home to ``M`` rejects, for "changed branch",
+    a candidate whose motions all converge.
+    """
+    from parakin.planning import maneuvers as M
 
-    def det_at(s):
-        p = pose_at(s)
-        m = mode0.with_locked_angles(robot.configuration(p).angles[[1, 3]])
-        return np.linalg.det(m.full_jacobian(p))
-
-    grid = np.linspace(-0.15, 0.15, 301)
-    dets = np.array([det_at(s) for s in grid])
-    crossings = np.nonzero(np.sign(dets[:-1]) != np.sign(dets[1:]))[0]
-    assert crossings.size > 0
-    s_star = grid[crossings[0]]
-    a, b = pose_at(s_star - 0.01), pose_at(s_star + 0.01)
-    # Both poses must be on the same mode manifold: lock the clutches at a's angles, move b on it.
-    angles = robot.configuration(a).angles[[1, 3]]
-    mode = mode0.with_locked_angles(angles)
-    la = robot.legs(a)[0]
-    fk_b = mode.forward_kinematics(robot.legs(b)[0], b)
-    track_same = mode.track(a, la, la + 1e-4, 10)
-    assert track_same.failed_at == -1
-    if fk_b.converged and np.sign(np.linalg.det(mode.full_jacobian(fk_b.pose))) != np.sign(
-        np.linalg.det(mode.full_jacobian(a))
-    ):
-        track = mode.track(a, la, robot.legs(fk_b.pose)[0], 20)
-        end = Pose(track.poses.position[-1], track.poses.rotation[-1])
-        reached = np.linalg.norm(end.position - fk_b.pose.position) < 1e-6
-        assert (track.branch_jump or not track.converged) or not reached
-    # A constructed two-branch case: the mirror assembly of the same leg lengths.
-    mirror_guess = Pose(a.position * [1, 1, -1], a.rotation)
-    fk_m = mode.forward_kinematics(la, mirror_guess)
-    assert fk_m.converged and fk_m.pose.position[2] < 0
-    track = mode.track(a, la, la, 5)
+    mode, fold, near, other, dets = _fold_and_other_branch(robot)
+    scale = robot.characteristic_length
+    det_home = np.linalg.det(mode.full_jacobian(robot.home))
+    # (1) the fold: failure flagged, no refinement after it, the last good pose close to singular.
+    k = int(fold.failed_at)
+    assert 1 < k < 300 and not fold.converged
+    assert np.allclose(fold.poses.position[k:], fold.poses.position[k - 1])
+    assert abs(np.linalg.det(mode.full_jacobian(near))) < 0.5 * abs(det_home)
+    # the walk crosses det = 0 once, within 15 steps of 2 mm (homogenised): P was near the singularity
+    # and M is on the other branch, on the same manifold.
+    assert np.sign(dets[0]) == np.sign(det_home) != np.sign(dets[-1])
+    flips = np.flatnonzero(np.diff(np.sign(dets)))
+    assert len(flips) == 1 and flips[0] < 15
+    assert np.abs(mode.constraint_residual(other)).max() < 1e-10
+    # (2) same leg lengths, other assembly mode; the tracker stays on its branch.
+    l0, l_other = robot.legs(robot.home)[0], robot.legs(other)[0]
+    track = mode.track(robot.home, l0, l_other, 40)
     end = Pose(track.poses.position[-1], track.poses.rotation[-1])
-    assert np.linalg.norm(end.position - fk_m.pose.position) > 0.1  # stays on its own branch
+    assert track.failed_at == -1 and not track.branch_jump
+    assert np.abs(robot.legs(end)[0] - l_other).max() < 1e-9
+    assert np.abs(mode.constraint_residual(end)).max() < 1e-10
+    assert np.sign(np.linalg.det(mode.full_jacobian(end))) == np.sign(det_home)
+    assert brrps._pose_distance_h(end, other, scale) > 1e-3 > 1e-6 * scale
+    # (3) Alg. 3.1 from home to M (on the other branch): no candidate is accepted, and one whose
+    # motions all converge is rejected for "changed branch".
+    batch = M.best_via_pose(robot, robot.home, other).batch
+    assert not batch.valid.any()
+    changed = batch.flags[:, M.REASONS.index("changed branch")]
+    assert changed.any() and not batch.flags[changed, M.REASONS.index("did not converge")].any()

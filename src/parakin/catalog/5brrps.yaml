@@ -1,8 +1,10 @@
 # The 5-bRRPS of thesis 000 Table 3.1 (4UPS + RPS modes: one clutch engaged at any time).
 # The thesis gives no geometry for it; chosen like the 4-bRRPS (catalog 4brrps): base U joints
 # on a 0.2 m circle every 72 deg, platform S joints on a 0.1 m circle twisted by
-# +30, -30, +30, -30, +30 deg (a uniform twist makes the five leg lines dependent at poses
-# with roll = pitch = 0), clutch axes along z, home 0.3 m above the base with the legs at
+# +20, -20, +20, -20, +20 deg (a uniform twist makes the five leg lines dependent at poses
+# with roll = pitch = 0; +-30 deg, as the 4-bRRPS, brings the S joints of legs 1, 2 and of
+# legs 3, 4 within 21 mm of each other, closer than two leg radii, so that even home
+# violates the leg clearance), clutch axes along z, home 0.3 m above the base with the legs at
 # half stroke (12 in stroke), 25 deg joint cones, 15 mm leg radius, the 4-bRRPS region.
 name: 5brrps
 architecture: nbrrps
@@ -16,11 +18,11 @@ base_points:
   - [-161.803399, -117.557050, 0.0]
   - [61.803399, -190.211303, 0.0]
 platform_points:
-  - [86.602540, 50.000000, 0.0]
-  - [74.314483, 66.913061, 0.0]
-  - [-99.452190, 10.452846, 0.0]
-  - [-99.452190, -10.452846, 0.0]
-  - [74.314483, -66.913061, 0.0]
+  - [93.969262, 34.202014, 0.0]
+  - [61.566148, 78.801075, 0.0]
+  - [-96.126170, 27.563736, 0.0]
+  - [-96.126170, -27.563736, 0.0]
+  - [61.566148, -78.801075, 0.0]
 home: {position: [0, 0, 300], rpy: [0, 0, 0]}
 stroke: {min: 172.19049, max: 476.99049}
 joint_limits: {base_cone: 25, platform_cone: 25}

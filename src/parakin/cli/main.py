@@ -207,6 +207,7 @@ from parakin.cli import examples as _examples  # noqa: E402,F401  (registers `ex
 from parakin.cli import plan as _plan  # noqa: E402,F401  (registers `plan`)
 from parakin.cli import report as _report  # noqa: E402,F401  (registers `report`)
 from parakin.cli import rigidity as _rigidity  # noqa: E402,F401  (registers `rigidity`)
+from parakin.cli import roadmap as _roadmap  # noqa: E402,F401  (registers `roadmap`)
 from parakin.cli import tour as _tour  # noqa: E402,F401  (registers `tour`)
 from parakin.cli import workspace as _workspace  # noqa: E402,F401  (registers `workspace`)
 

@@ -20,7 +20,7 @@ def plan_command(
     start: Annotated[str, typer.Option("--from", help="Start: a pose (or a rack state for the linapod), JSON or @file.")],
     goal: Annotated[str, typer.Option("--to", help="Goal, in the same form as --from.")],
     method: Annotated[Optional[str], typer.Option(help="Planning method (depends on the robot; see docs/cli.md).")] = None,
-    strategy: Annotated[Optional[str], typer.Option(help="Sequence strategy (linapod: naive, parking, shortest).")] = None,
+    strategy: Annotated[Optional[str], typer.Option(help="Sequence strategy (linapod: naive, parking, shortest; default shortest).")] = None,
     via: Annotated[Optional[int], typer.Option(help="Number of intermediate poses (orienting robots).")] = None,
     harmonics: Annotated[Optional[int], typer.Option(help="Fourier harmonics of the controls (endogenous planner).")] = None,
     horizon: Annotated[Optional[float], typer.Option(help="Time horizon T (endogenous planner).")] = None,
@@ -28,6 +28,9 @@ def plan_command(
     avoid_singularities: Annotated[
         bool, typer.Option("--avoid-singularities", help="Keep the plan away from singularities (endogenous planner).")
     ] = False,
+    roadmap: Annotated[Optional[Path], typer.Option(help="A saved roadmap (.npz) to query (nbRRPS planner).")] = None,
+    samples: Annotated[Optional[int], typer.Option(help="Samples of the roadmap built when no --roadmap is given (nbRRPS).")] = None,
+    seed: Annotated[Optional[int], typer.Option(help="Random seed of that roadmap (nbRRPS).")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Write a figure of the plan (PNG/PDF/SVG by extension).")] = None,
     animate: Annotated[Optional[Path], typer.Option(help="Write an animation of the plan (HTML).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print exactly one JSON object on stdout.")] = False,
@@ -49,6 +52,9 @@ def plan_command(
             "horizon": horizon,
             "gamma": gamma,
             "avoid_singularities": avoid_singularities or None,
+            "roadmap": str(roadmap) if roadmap else None,
+            "samples": samples,
+            "seed": seed,
         }.items()
         if v is not None
     }

@@ -436,6 +436,17 @@ class BRRPSMode:
         current = self.robot.legs(pose)[0]
         return np.concatenate([current - lengths, self.constraint_residual(pose)], axis=-1)
 
+    def _residual_and_jacobian(self, pose: Pose, lengths: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """:meth:`_residual` and :meth:`full_jacobian` from one leg evaluation (Newton's inner loop)."""
+        current, unit, rotated, world = self.robot.legs(pose)
+        locked = list(self.locked)
+        w = np.broadcast_to(axis_direction(self.locked_angles), unit.shape[:-2] + (len(locked), 3))
+        planes = np.einsum("...ik,...ik->...i", world[..., locked, :] - self.robot.base_points[locked], w)
+        residual = np.concatenate([current - lengths, planes], axis=-1)
+        rows_l = np.concatenate([unit, np.cross(rotated, unit)], axis=-1)
+        rows_c = np.concatenate([w, np.cross(rotated[..., locked, :], w)], axis=-1)
+        return residual, np.concatenate([rows_l, rows_c], axis=-2)
+
     def forward_kinematics(
         self, joints: NDArray, guess: Pose | None = None, *, tol: float = 1e-12, max_iter: int = 50
     ) -> ForwardKinematics:
@@ -481,15 +492,14 @@ class BRRPSMode:
         for it in range(max_iter + 1):
             sub = replace(self, locked_angles=angles[idx])
             pose = Pose(pos[idx], rot[idx])
-            residual = sub._residual(pose, target[idx])
+            residual, jac = sub._residual_and_jacobian(pose, target[idx])
             e = np.max(np.abs(residual), axis=-1)
             err[idx] = e
             active = e > tol * scale
-            idx, residual, pose = idx[active], residual[active], pose[active]
+            idx, residual, pose, jac = idx[active], residual[active], pose[active], jac[active]
             if idx.size == 0 or it == max_iter:
                 break
-            sub = replace(self, locked_angles=angles[idx])
-            jac = sub.full_jacobian(pose) * column_scale
+            jac = jac * column_scale
             step = _safe_solve(jac, -residual)
             norm = np.linalg.norm(step, axis=-1)
             step *= np.minimum(1.0, 0.25 * scale / np.maximum(norm, 1e-300))[..., None]
@@ -530,9 +540,8 @@ class BRRPSMode:
         residual = np.zeros(shape)
         for s in range(1, steps + 1):
             target = l0 + (l1 - l0) * (s / steps)
-            jac = self.full_jacobian(Pose(position, rotation)) * column_scale
-            rhs = -self._residual(Pose(position, rotation), target)
-            predictor = _safe_solve(jac, rhs)
+            rhs, jac = self._residual_and_jacobian(Pose(position, rotation), target)
+            predictor = _safe_solve(jac * column_scale, -rhs)
             p_pred, r_pred = _twist_update(position, rotation, predictor, scale)
             alive = failed_at < 0
             pose, ok, err, _ = self._newton(target, p_pred, r_pred, tol, max_iter, mask=alive)
