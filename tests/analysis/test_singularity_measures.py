@@ -54,3 +54,25 @@ def test_non_square_has_no_determinant():
     m = jacobian_measures(np.ones((4, 6)) + np.eye(4, 6), np.zeros(6, bool), 1.0)
     assert np.isnan(m.determinant)
     assert m.to_json()["determinant"] is None
+
+
+def test_extreme_singular_values_match_the_svd_everywhere():
+    """The Gram-matrix fast path and its SVD fallback agree with a full SVD, from well
+    conditioned to exactly singular matrices, square and rectangular."""
+    from parakin.analysis.singularity import GRAM_SWITCH, extreme_singular_values
+
+    rng = np.random.default_rng(5)
+    for shape in ((6, 6), (4, 6), (6, 4), (3, 3)):
+        a = rng.normal(size=(400,) + shape)
+        # Scale singular values to span inverse condition numbers from 1 down to 1e-14 (and 0).
+        u, s, vt = np.linalg.svd(a, full_matrices=False)
+        s[:, -1] = s[:, 0] * np.logspace(0, -14, 400)
+        s[::50, -1] = 0.0
+        a = (u * s[:, None, :]) @ vt
+        ref = np.linalg.svd(a, compute_uv=False)
+        smax, smin = extreme_singular_values(a)
+        np.testing.assert_allclose(smax, ref[:, 0], rtol=1e-12)
+        scale = ref[:, 0]
+        well = ref[:, -1] > 2 * GRAM_SWITCH * ref[:, 0]
+        np.testing.assert_allclose(smin[well], ref[well, -1], rtol=1e-9)
+        np.testing.assert_allclose(smin[~well], ref[~well, -1], rtol=1e-9, atol=1e-15 * scale[~well].max())

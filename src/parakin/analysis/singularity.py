@@ -67,6 +67,34 @@ def homogenise(jacobian: FloatArray, rotational: NDArray[np.bool_], characterist
     return jacobian * scale
 
 
+GRAM_SWITCH = 1e-3
+"""Below this inverse condition number the Gram-matrix estimate is replaced by an SVD."""
+
+
+def extreme_singular_values(a: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Largest and smallest singular values of a batch ``(..., m, n)``, as accurate as an SVD.
+
+    The eigenvalues of the Gram matrix (``A^T A`` or ``A A^T``, the smaller one) give
+    ``sigma^2`` at about half the cost of a batched SVD. Their absolute error is about
+    ``eps * sigma_max^2``, so the relative error of ``sigma_min`` is about
+    ``eps / (2 * inv_cond^2)``: below 1e-9 while the inverse condition number is above
+    ``GRAM_SWITCH``. Where it is below, the entries are recomputed by an SVD, so nearly
+    singular matrices (those whose measures matter most) keep full accuracy.
+    """
+    m, n = a.shape[-2:]
+    at = np.swapaxes(a, -1, -2)
+    gram = at @ a if m >= n else a @ at
+    lam = np.linalg.eigvalsh(gram)
+    smax = np.sqrt(np.maximum(lam[..., -1], 0.0), out=np.empty(lam.shape[:-1]))
+    smin = np.sqrt(np.maximum(lam[..., 0], 0.0), out=np.empty(lam.shape[:-1]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        poor = ~(smin > GRAM_SWITCH * smax)
+    if poor.any():
+        sv = np.linalg.svd(a[poor], compute_uv=False)
+        smax[poor], smin[poor] = sv[..., 0], sv[..., -1]
+    return smax, smin
+
+
 def jacobian_measures(
     jacobian: FloatArray, rotational: NDArray[np.bool_], characteristic_length: float
 ) -> SingularityMeasures:
@@ -77,8 +105,7 @@ def jacobian_measures(
     finite = np.all(np.isfinite(jh), axis=(-2, -1))
     if not finite.all():
         jh = np.where(finite[..., None, None], jh, 0.0)
-    sv = np.linalg.svd(jh, compute_uv=False)
-    smax, smin = sv[..., 0], sv[..., -1]
+    smax, smin = extreme_singular_values(jh)
     with np.errstate(invalid="ignore", divide="ignore"):
         inverse_condition = np.where(smax > 0, smin / smax, 0.0)
     if jh.shape[-1] == jh.shape[-2]:
