@@ -4,7 +4,9 @@ Side by side in one run: parakin's all-solutions forward kinematics (parameter
 homotopy, 40 paths) for Dietmeier's 6-6 instance and for random 6-6 instances,
 against Newton's method from many random starting poses run until it stops
 finding new roots (the usual workaround), with the published 346 s of an
-interval branch-and-prune solver on one core as a reference line.
+interval branch-and-prune solver on one core as a reference line; and the
+2RS-2US structure of the 4-bRRPS (32 paths, seed 000 sec. 3.2.1) on random
+instances against the same Newton multistart on its closure quadrics.
 """
 
 from __future__ import annotations
@@ -16,7 +18,8 @@ import numpy as np
 import yaml
 
 from parakin.solvers.allsolutions import forward_kinematics_all, forward_kinematics_all_many
-from parakin.solvers.study import pose_to_study, quadric_matrices, study_system, study_to_pose
+from parakin.solvers import two_rs_two_us
+from parakin.solvers.study import pose_to_study, quadric_matrices, quat_matrix, study_system, study_to_pose
 
 DIETMEIER = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "dietmeier.yaml"
 PUBLISHED_INTERVAL_S = 346.0
@@ -58,6 +61,21 @@ def _random_instances(n: int, seed: int = 99) -> tuple[np.ndarray, np.ndarray, n
     return a, b, lengths
 
 
+def _random_2rs2us(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A random real 2RS-2US instance ``(base_points, axes, platform_points, leg_lengths)`` with a real pose."""
+    a = rng.uniform(-1, 1, (4, 3))
+    b = rng.uniform(-0.5, 0.5, (4, 3))
+    w = rng.normal(size=(2, 3))
+    w /= np.linalg.norm(w, axis=1, keepdims=True)
+    q = rng.normal(size=4)
+    q /= np.linalg.norm(q)
+    p = rng.normal(size=3) * 0.3 + [0.0, 0.0, 1.0]
+    R = quat_matrix(q).real
+    v = p + b @ R.T - a
+    a[:2] += np.sum(v[:2] * w, axis=1)[:, None] * w
+    return a, w, b, np.linalg.norm(p + b @ R.T - a, axis=1)
+
+
 def newton_multistart(
     a: np.ndarray,
     b: np.ndarray,
@@ -76,6 +94,13 @@ def newton_multistart(
     """
     Q = quadric_matrices(a, b, lengths**2).real
     box = float(np.max(lengths) + np.max(np.linalg.norm(a, axis=1)) + np.max(np.linalg.norm(b, axis=1)))
+    return _newton_multistart_quadrics(Q, box, rng, batch, patience, budget_s)
+
+
+def _newton_multistart_quadrics(
+    Q: np.ndarray, box: float, rng: np.random.Generator, batch: int, patience: int, budget_s: float
+) -> tuple[int, float, int]:
+    """:func:`newton_multistart` on any 7 real Study-coordinate quadrics ``Q`` (7, 8, 8)."""
     roots = np.zeros((0, 7))
     quiet, starts = 0, 0
     t0 = time.perf_counter()
@@ -151,6 +176,23 @@ def run(quick: bool = False) -> list[dict[str, str]]:
         newton_time.append(secs)
     frac = np.sum(newton_found) / max(1, np.sum(real_hc[:n_newton]))
 
+    # The 2RS-2US structure (4-bRRPS clutch mode): 32 paths per instance.
+    n_2rs = 3 if quick else 20
+    inst = [_random_2rs2us(np.random.default_rng(1000 + i)) for i in range(n_2rs)]
+    two_rs_two_us.two_rs_two_us_all(*inst[0])  # warm-up: loads the start system
+    t0 = time.perf_counter()
+    sols = [two_rs_two_us.two_rs_two_us_all(*x) for x in inst]
+    ms_2rs = 1e3 * (time.perf_counter() - t0) / n_2rs
+    complete_2rs = sum(s.complete and s.count == 32 for s in sols)
+    found_2rs, time_2rs = [], []
+    for x in inst:
+        Q2 = two_rs_two_us.quadric_matrices(x[0], x[2], x[3] ** 2, x[1]).real
+        box = float(np.max(x[3]) + np.max(np.linalg.norm(x[0], axis=1)) + np.max(np.linalg.norm(x[2], axis=1)))
+        k, secs, _ = _newton_multistart_quadrics(Q2, box, rng, 200, 3, 0.5 if quick else 10.0)
+        found_2rs.append(k)
+        time_2rs.append(secs)
+    frac_2rs = np.sum(found_2rs) / max(1, sum(s.real_count for s in sols))
+
     lo, hi = ALGORITHM_LIMIT_MS
     return [
         {
@@ -180,6 +222,17 @@ def run(quick: bool = False) -> list[dict[str, str]]:
                 f"{100 * frac:.0f}% of the real roots, no complex ones"
             ),
             "ratio": f"{np.mean(newton_time) * 1e3 / single_ms:.2g}x",
+            "target": "-",
+            "met": "-",
+        },
+        {
+            "benchmark": f"FK all solutions, 2RS-2US (4-bRRPS mode, 32 paths), {n_2rs} random instances, per instance",
+            "parakin": f"{ms_2rs:.1f} ms, certified ({complete_2rs}/{n_2rs} complete with 32)",
+            "baseline": (
+                f"Newton multistart: {np.mean(time_2rs) * 1e3:.0f} ms, "
+                f"{100 * frac_2rs:.0f}% of the real roots, no complex ones"
+            ),
+            "ratio": f"{np.mean(time_2rs) * 1e3 / ms_2rs:.2g}x",
             "target": "-",
             "met": "-",
         },

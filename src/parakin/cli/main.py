@@ -54,9 +54,18 @@ def _main(
     """parakin: parallel robots, including the unconventional ones."""
 
 
-def _holonomic(robot: Any, command: str) -> Any:
+def _holonomic(robot: Any, command: str, mode: str | None = None) -> Any:
+    """The robot itself, or with ``--mode`` one mode of a switched robot (a holonomic robot)."""
+    if mode is not None:
+        if robot.kind is not RobotKind.SWITCHED:
+            fail_input(f"--mode: {robot.name} is {robot.kind.value}; modes exist for switched robots only")
+        names = list(robot.modes())
+        if mode not in names:
+            fail_input(f"--mode {mode!r}: not a mode of {robot.name} (modes: {', '.join(names)})")
+        return robot.mode(mode)
     if robot.kind is not RobotKind.HOLONOMIC:
-        fail_input(f"`{command}` needs a holonomic robot; {robot.name} is {robot.kind.value}")
+        hint = " (give --mode for a switched robot)" if robot.kind is RobotKind.SWITCHED else ""
+        fail_input(f"`{command}` needs a holonomic robot; {robot.name} is {robot.kind.value}{hint}")
     return robot
 
 
@@ -128,16 +137,22 @@ def fk_command(
     all_solutions: Annotated[
         bool, typer.Option("--all", help="Every assembly mode (all solutions), not Newton from a guess.")
     ] = False,
+    mode: Annotated[
+        Optional[str], typer.Option("--mode", help="Switched robots: the mode (e.g. locked-1-2 of the 4-bRRPS).")
+    ] = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Forward kinematics by damped Newton from a guess, or every assembly mode with --all."""
-    r = _holonomic(robot_from(robot), "fk")
+    parent = robot_from(robot)
+    r = _holonomic(parent, "fk", mode)
     q = parse_joints(joints, r.n_joints)
     if all_solutions:
         if not hasattr(r, "forward_kinematics_all_report"):
-            fail_input(f"{r.name} ({r.architecture}) has no all-solutions forward kinematics yet")
+            fail_input(f"{parent.name} ({parent.architecture}) has no all-solutions forward kinematics yet")
         payload, ok = r.forward_kinematics_all_report(q)
-        emit(payload, r.name, as_json, print_mapping)
+        if mode is not None:
+            payload = {"mode": mode, **payload}
+        emit(payload, parent.name, as_json, print_mapping)
         finish(ok)
         return
     start = parse_pose(guess, r.task_space, "guess") if guess else None
@@ -151,7 +166,9 @@ def fk_command(
         "residual": float(fk.residual),
         "iterations": int(fk.iterations),
     }
-    emit(body, r.name, as_json, print_mapping)
+    if mode is not None:
+        body["mode"] = mode
+    emit(body, parent.name, as_json, print_mapping)
     finish(converged)
 
 

@@ -386,6 +386,12 @@ class BRRPSMode:
         """Plane conditions of the locked legs, (..., 6 - n); zero on the mode's manifold."""
         return self.robot.plane_residual(pose, self.locked, self.locked_angles)
 
+    def forward_kinematics_all_report(self, joints: NDArray) -> tuple[dict[str, Any], bool]:
+        """``fk --all``: every assembly mode of the 2RS-2US structure (seed 000 sec. 3.2.1; docs/fk_all.md)."""
+        from parakin.solvers.two_rs_two_us import two_rs_two_us_report
+
+        return two_rs_two_us_report(self, joints)
+
     def inverse_kinematics(self, pose: Pose) -> InverseKinematics:
         """Leg lengths of a pose on the manifold; passive angles in ``details``.
 

@@ -19,6 +19,10 @@ one, :func:`load_start_system` reads one (cached). From a shell::
 
     python -m parakin.solvers.start_systems --family 6-6 --output 6-6_start.npz
     python -m parakin.solvers.start_systems            # all families, into parakin/data
+
+The command also regenerates the start system of the 2RS-2US structure
+(family ``2rs-2us``, :mod:`parakin.solvers.two_rs_two_us`, file
+``parakin/data/2rs2us_start.npz``).
 """
 
 from __future__ import annotations
@@ -222,10 +226,13 @@ def main(argv: list[str] | None = None) -> int:
     a single family, to ``--output``. Prints one line per file written (the
     only module of the library that prints: this is its command-line entry point).
     """
-    families = sorted(GENERIC_COUNT)
+    from parakin.solvers import two_rs_two_us
+
+    # The Gough-Stewart families, plus the 2RS-2US structure of the 4-bRRPS (its own module).
+    families = [*sorted(GENERIC_COUNT), two_rs_two_us.FAMILY]
     parser = argparse.ArgumentParser(
         prog="python -m parakin.solvers.start_systems",
-        description="Regenerate the Gough-Stewart homotopy start systems by monodromy (issue #9).",
+        description="Regenerate the homotopy start systems (Gough-Stewart, 2RS-2US) by monodromy (issue #9).",
     )
     parser.add_argument("families", nargs="*", metavar="FAMILY",
                         help=f"families to regenerate (same as --family), among {families}")
@@ -240,7 +247,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.extra_loops < 0:
         parser.error(f"--extra-loops must be >= 0, got {args.extra_loops}")
-    bad = [f for f in args.families if f not in GENERIC_COUNT]
+    bad = [f for f in args.families if f not in families]
     if bad:
         parser.error(f"unknown family {bad[0]!r}: choose from {families}")
     chosen = list(dict.fromkeys([*args.families, *args.family_opt])) or families
@@ -248,11 +255,16 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--output needs exactly one family, got {chosen}")
     for family in chosen:
         try:
-            out = regenerate(family, args.seed, args.output, args.extra_loops)
+            if family == two_rs_two_us.FAMILY:
+                out = two_rs_two_us.regenerate(args.seed, args.output, args.extra_loops)
+                count = two_rs_two_us.GENERIC_COUNT
+            else:
+                out = regenerate(family, args.seed, args.output, args.extra_loops)
+                count = GENERIC_COUNT[family]
         except RuntimeError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 1
-        print(f"{family}: {GENERIC_COUNT[family]} solutions -> {out}")
+        print(f"{family}: {count} solutions -> {out}")
     return 0
 
 
