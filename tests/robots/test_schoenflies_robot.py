@@ -361,3 +361,33 @@ def test_cli_workspace_sweep():
     assert summary["points"] == 216 and summary["sweep"] == "constant-orientation"
     assert {"reachable", "stroke", "theta_range", "joint_cones", "parallelogram", "singularity"} <= set(summary["satisfied"])
     assert 0 < summary["feasible"] < 216
+
+
+def test_fk_all_reports_completeness_and_conditioning():
+    """`fk --all` of the Schoenflies robots carries "complete", "paths_failed" and per-solution
+    "condition" (as the Gough-Stewart payload does); the condition number agrees with an
+    independent one from the velocity Jacobians of seed 002 eqs. (34)-(35)."""
+    from parakin.model import load_robot
+    from parakin.robots import schoenflies as S
+
+    robot = load_robot("h4-example")
+    q = robot.inverse_kinematics(robot.home).joints
+    payload, ok = robot.forward_kinematics_all_report(q)
+    assert ok and payload["complete"] and payload["paths_failed"] == 0 and payload["count"] == 8
+    g = robot.geometry
+    for sol in payload["solutions"]:
+        if not sol["real"]:
+            continue
+        x = np.array(sol["pose"]["position"] + [sol["pose"]["theta"]])
+        Jx, _ = S.velocity_jacobians(g, x, q)
+        J = np.array(Jx, dtype=float).copy()
+        J[:, 3] /= robot.characteristic_length
+        expected = np.linalg.cond(J / g.rod_lengths[:, None])
+        assert sol["condition"] == pytest.approx(expected, rel=1e-6)
+    sym = load_robot("h4-symmetric")
+    payload, _ = sym.forward_kinematics_all_report(sym.inverse_kinematics(sym.home).joints)
+    assert not payload["complete"] and payload["paths_failed"] == 4
+    delta = load_robot("delta")
+    payload, ok = delta.forward_kinematics_all_report(delta.inverse_kinematics(delta.home).joints)
+    assert ok and payload["complete"] and payload["paths_failed"] == 0
+    assert all(s["condition"] is None or s["condition"] >= 1 for s in payload["solutions"])

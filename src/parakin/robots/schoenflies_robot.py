@@ -82,6 +82,25 @@ def _angle(u: FloatArray, v: FloatArray) -> FloatArray:
     return np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.sum(u * v, -1))
 
 
+def _condition(J: NDArray) -> FloatArray:
+    """2-norm condition numbers of square matrices (..., n, n), complex allowed."""
+    sv = np.linalg.svd(J, compute_uv=False)
+    return sv[..., 0] / np.maximum(sv[..., -1], 1e-300)
+
+
+def _fk_condition(g: S.SchoenfliesRobot, q: FloatArray, poses: NDArray, length: float) -> FloatArray:
+    """Condition of the FK Jacobian at (complex) solutions (k, 4): rows ``l_i^T dB_i/d(x, y, z, theta) / M_i``
+    (seed 002 eqs. (34)-(35)), theta column divided by ``length``; bilinear, so valid at complex
+    solutions; infinite at an over-mobility singularity (seed 001 eq. (1))."""
+    poses = np.asarray(poses, dtype=complex)
+    gv, dg, _ = S._g(g, S.internal_coordinate(g, poses[:, 3]))
+    ell = poses[:, None, :3] + g.lever[:, None] * gv[:, None, :] + g.offsets - S.actuator_points(g, q)
+    J = np.empty((poses.shape[0], 4, 4), dtype=complex)
+    J[..., :3] = ell
+    J[..., 3] = g.lever * np.einsum("kij,kj->ki", ell, dg) / g.ratio / length
+    return _condition(J / g.rod_lengths[:, None])
+
+
 def _rotate(v: FloatArray, axis: FloatArray, angle: FloatArray) -> FloatArray:
     """Rodrigues: ``v`` (n, 3) turned about unit ``axis`` (n, 3) by ``angle`` (..., n)."""
     c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
@@ -264,19 +283,31 @@ class ArticulatedPlateRobot(_RodChains):
         (real ones first), each with ``pose`` (the real part:
         ``position``, ``quaternion``, ``theta``), ``real``, ``residual`` (rod
         error, m), ``imag`` (imaginary parts of ``x, y, z, theta``) and ``T``
-        (``[re, im]``). ``ok`` is True when at least one mode is real.
+        (``[re, im]``), ``condition`` (2-norm condition number of the FK Jacobian,
+        rows ``l_i^T dB_i/d(x, y, z, theta) / M_i``, theta column divided by the
+        characteristic length; ``None`` if infinite); ``complete`` (every root of the
+        eliminant gave a distinct solution with a finite condition) and
+        ``paths_failed`` (roots that gave no solution, ``degree - count``). ``ok`` is
+        True when at least one mode is real.
         """
         q = _joints(joints, 4, single=True)
         sol = F.forward_kinematics_all(self.geometry, q)
+        n = min(int(sol.count), sol.poses.shape[0])
+        cond = _fk_condition(self.geometry, q, sol.poses[:n], self.characteristic_length) if n else np.zeros(0)
         out = []
-        for s in range(min(int(sol.count), sol.poses.shape[0])):
+        for s in range(n):
             p = sol.poses[s]
             out.append({"pose": Pose.schoenflies(p[:3].real, p[3].real).to_json(), "real": bool(sol.real[s]),
                         "residual": float(sol.residual[s]), "imag": [float(v) for v in p.imag],
-                        "T": [float(sol.T[s].real), float(sol.T[s].imag)]})
+                        "T": [float(sol.T[s].real), float(sol.T[s].imag)],
+                        "condition": float(cond[s]) if np.isfinite(cond[s]) else None})
         real = int(sol.real_count)
+        degree = int(sol.degree)
+        failed = max(degree - int(sol.count), 0)
+        complete = failed == 0 and bool(np.all(np.isfinite(cond)))
         payload = {"status": "ok" if real else "no real assembly mode", "joints": q.tolist(),
-                   "count": int(sol.count), "real_count": real, "degree": int(sol.degree), "solutions": out}
+                   "count": int(sol.count), "real_count": real, "degree": degree, "solutions": out,
+                   "complete": complete, "paths_failed": failed}
         return payload, real > 0
 
     def singularity_report(self, pose: Pose, characteristic_length: float | None = None) -> dict[str, Any]:
@@ -402,8 +433,10 @@ class DeltaRobot(_RodChains):
         """``parakin fk --all``: the two assembly modes ``X0 +- sqrt(h2) nu`` (complex pair when ``h2 < 0``).
 
         Keys as for the four-rod robots (``degree`` 2, the quadratic in the
-        distance along ``nu``); ``count`` is 0 when the three sphere centres
-        are collinear (the spheres then meet in a circle or not at all).
+        distance along ``nu``; ``condition`` of the unit-rod Jacobian with
+        ``theta = q4``); ``count`` is 0 when the three sphere centres are
+        collinear (the spheres then meet in a circle or not at all), and
+        ``complete`` is False then and at the double root ``h2 = 0``.
         """
         q = _joints(joints, 4, single=True)
         x0, nu, h2, planar = D.sphere_intersection(self.geometry, q[:3])
@@ -416,11 +449,17 @@ class DeltaRobot(_RodChains):
                 rods = X[None, :] + g.platform_radius * g.axes - D.arm_points(g, q[:3])
                 # Bilinear |l|^2 - M^2 (valid for complex points), as a length error.
                 residual = float(np.max(np.abs(np.sum(rods * rods, -1) - g.forearm_length**2)) / (2 * g.forearm_length))
+                J = np.zeros((4, 4), dtype=complex)
+                J[:3, :3] = rods / g.forearm_length
+                J[3, 3] = 1.0
+                cond = float(_condition(J))
                 out.append({"pose": Pose.schoenflies(X.real, q[3]).to_json(), "real": bool(h2 >= 0),
-                            "residual": residual, "imag": [float(v) for v in X.imag] + [0.0]})
+                            "residual": residual, "imag": [float(v) for v in X.imag] + [0.0],
+                            "condition": cond if np.isfinite(cond) else None})
         real = sum(s["real"] for s in out)
         payload = {"status": "ok" if real else "no real assembly mode", "joints": q.tolist(), "count": len(out),
-                   "real_count": real, "degree": 2, "solutions": out}
+                   "real_count": real, "degree": 2, "solutions": out,
+                   "complete": bool(planar and h2 != 0), "paths_failed": 2 - len(out)}
         return payload, real > 0
 
     def limit_checks(self, pose: Pose, ik: InverseKinematics | None = None) -> dict[str, NDArray[np.bool_]]:
