@@ -18,8 +18,10 @@ run: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest src tests
 
+# parakin parallelises over batches itself; BLAS threads inside small (6x6, 8x8) matrix
+# kernels only contend with it on 2 cores (3-5x slower rigidity ranks measured), so one each.
 bench: $(STAMP)
-	$(PY) benchmarks/run.py --output benchmarks/results.md
+	OPENBLAS_NUM_THREADS=1 $(PY) benchmarks/run.py --output benchmarks/results.md
 
 clean:
 	rm -rf $(VENV) out .pytest_cache

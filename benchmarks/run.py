@@ -31,7 +31,10 @@ def machine() -> str:
         pass
     import numpy
 
-    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {numpy.__version__}"
+    load = ", load average at start %.2f" % os.getloadavg()[0] if hasattr(os, "getloadavg") else ""
+    blas = os.environ.get("OPENBLAS_NUM_THREADS", "default")
+    return (f"{cpu}, {os.cpu_count()} cores{load}, Python {platform.python_version()}, numpy {numpy.__version__}, "
+            f"OPENBLAS_NUM_THREADS={blas}")
 
 
 def load(path: Path):
