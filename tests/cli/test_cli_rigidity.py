@@ -66,9 +66,9 @@ def test_robot_at_pose_hexapod_turned_90_degrees():
     assert set(turned) == FRAMEWORK_KEYS | {"parakin_version", "robot", "pose"}
 
 
-def test_robot_without_framework_is_exit_2():
-    result = runner.invoke(app, ["rigidity", "delta", "--json"])
-    assert result.exit_code == 2 and "no bar-and-joint framework" in result.stderr
+def test_robot_without_home_pose_needs_pose():
+    result = runner.invoke(app, ["rigidity", "3nspu", "--json"])
+    assert result.exit_code == 2 and "has no home pose" in result.stderr
 
 
 def test_binary_robot_at_the_singular_pose():
@@ -103,7 +103,7 @@ def test_points_and_path_with_plot(tmp_path):
         (["--points", "{}", "--path", "[]"], "exactly one"),
         (["--path", "[]"], "non-empty"),
         (["--points", "{}", "--plot", "x.png"], "--plot needs --path"),
-        (["--pose", '{"position": [0, 0]}', "--points", "{}"], "--pose cannot"),
+        (["--pose", '{"position": [0, 0]}', "--points", "{}"], "cannot be combined with --points"),
     ],
 )
 def test_points_errors(args, fragment):

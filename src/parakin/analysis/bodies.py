@@ -35,15 +35,24 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from parakin.analysis.rigidity import Framework
+from parakin.geometry.pose import TaskSpace
 
 __all__ = [
     "Bar",
     "Joint",
     "Mechanism",
+    "brrps_mechanism",
     "gough_stewart_framework",
     "gough_stewart_mechanism",
     "leg_mechanism",
+    "linapod_mechanism",
     "mechanism_framework",
+    "ns2ups_mechanism",
+    "nspu_mechanism",
+    "prismatic_bars",
+    "robot_framework",
+    "robot_mechanism",
+    "schoenflies_mechanism",
 ]
 
 JOINT_KINDS = ("spherical", "revolute", "universal")
@@ -325,6 +334,7 @@ def leg_mechanism(
     platform_points: ArrayLike,
     *,
     centre: ArrayLike | None = None,
+    released: Sequence[int] = (),
     tol: float = 1e-9,
 ) -> Mechanism:
     """Mechanism of a platform on n locked SPS/UPS legs, optionally on a central spherical joint.
@@ -341,6 +351,9 @@ def leg_mechanism(
     ----------
     base_points, platform_points : array_like, shape (n, 3)
         Joint centres in the world frame.
+    released : sequence of int
+        Legs (0-based) whose actuator is released: their bar is left out (a
+        free UPS/SPS leg constrains nothing).
     """
     a = np.asarray(base_points, dtype=float)
     b = np.asarray(platform_points, dtype=float)
@@ -368,8 +381,11 @@ def leg_mechanism(
         return out
 
     an, bn = unique("a", a), unique("b", b)
+    free = _check_released(released, a.shape[0])
     bars = []
     for i in range(a.shape[0]):
+        if i in free:
+            continue
         if np.linalg.norm(a[i] - b[i]) <= tol * scale:
             raise ValueError(f"leg {i + 1}: base and platform joints coincide (zero leg length)")
         bars.append(Bar(an[i], bn[i]))
@@ -404,3 +420,433 @@ def gough_stewart_framework(base_points_world: ArrayLike, platform_points_world:
     iff the usual Gough-Stewart Jacobian is regular.
     """
     return mechanism_framework(gough_stewart_mechanism(base_points_world, platform_points_world))[0]
+
+
+# ---------------------------------------------------------------------------------------------
+# The frameworks of the other families (docs/robots/redundant.md, "Frameworks of the other
+# families").  Each builder reads only the robot's public attributes and methods.
+# ---------------------------------------------------------------------------------------------
+
+_EZ = np.array([0.0, 0.0, 1.0])
+
+
+def _check_released(released: Sequence[int], n: int) -> frozenset[int]:
+    """Released actuator indices (0-based), each in ``range(n)``."""
+    out = set()
+    for k in released:
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= int(k) < n:
+            raise ValueError(f"released: expected actuator indices in 0..{n - 1}, got {k!r}")
+        out.add(int(k))
+    return frozenset(out)
+
+
+def _unit(v: ArrayLike, what: str) -> NDArray[np.float64]:
+    a = np.asarray(v, dtype=float)
+    n = float(np.linalg.norm(a))
+    if not n > 0 or not np.isfinite(n):
+        raise ValueError(f"{what}: expected a non-zero finite direction, got {a.tolist()}")
+    return a / n
+
+
+def _normal_frame(axis: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Two unit vectors completing ``axis`` to a right-handed orthonormal frame ``(axis, t1, t2)``."""
+    helper = np.eye(3)[int(np.argmin(np.abs(axis)))]
+    t1 = np.cross(axis, helper)
+    t1 /= np.linalg.norm(t1)
+    return t1, np.cross(axis, t1)
+
+
+def prismatic_bars(
+    prefix: str, centre: ArrayLike, axis: ArrayLike, size: float
+) -> tuple[dict[str, NDArray[np.float64]], tuple[str, ...], tuple[str, ...], tuple[Bar, ...]]:
+    """A prismatic joint as five bars normal to its axis (first-order equivalent, seed 003 sec. II).
+
+    Seed 003 sec. II lists no rule for a *passive* (or released) prismatic
+    joint; infinitesimally it is this: a bar along the unit ``u`` between two
+    bodies forbids every relative twist that is not reciprocal to the bar's
+    line ``(u, p x u)``.  Five bars whose lines are independent and all normal
+    to the slide axis ``a`` span the 5-dimensional space of lines normal to
+    ``a``, whose only reciprocal twist is the translation along ``a``: to first
+    order (which is all the rank test sees) the two bodies slide along ``a``
+    and nothing else.  The lines used (frame ``(a, t1, t2)``, ``s = size``):
+    ``t1`` and ``t2`` through ``c``, ``t1`` and ``t2`` through ``c + s a``, ``t1``
+    through ``c + s t2``; their screws differ by the moments ``s t2, -s t1, -s a``
+    and have the directions ``t1, t2``, so they are independent.
+
+    Returns
+    -------
+    points : dict
+        The new points.
+    first, second : tuple of str
+        The points to add to the first body (the bar ends ``p + s u``) and to
+        the second (the line points ``p``).
+    bars : tuple of Bar
+    """
+    c = np.asarray(centre, dtype=float)
+    a = _unit(axis, f"{prefix}: prismatic axis")
+    if not size > 0:
+        raise ValueError(f"{prefix}: prismatic bar size must be positive, got {size!r}")
+    t1, t2 = _normal_frame(a)
+    s = float(size)
+    lines = ((c, t1), (c, t2), (c + s * a, t1), (c + s * a, t2), (c + s * t2, t1))
+    points: dict[str, NDArray[np.float64]] = {}
+    first: list[str] = []
+    second: list[str] = []
+    bars = []
+    for k, (p, u) in enumerate(lines):
+        pa, pb = f"{prefix}:a{k}", f"{prefix}:b{k}"
+        points[pa], points[pb] = p + s * u, p
+        first.append(pa)
+        second.append(pb)
+        bars.append(Bar(pa, pb))
+    return points, tuple(first), tuple(second), tuple(bars)
+
+
+class _Builder:
+    """Mutable collector of points, bodies, joints, bars and axes that ends as a :class:`Mechanism`."""
+
+    def __init__(self) -> None:
+        self.points: dict[str, NDArray[np.float64]] = {}
+        self.bodies: dict[str, list[str]] = {}
+        self.joints: list[Joint] = []
+        self.bars: list[Bar] = []
+        self.axes: dict[str, NDArray[np.float64]] = {}
+
+    def point(self, name: str, p: ArrayLike, *bodies: str) -> str:
+        self.points[name] = np.asarray(p, dtype=float)
+        for b in bodies:
+            self.bodies.setdefault(b, []).append(name)
+        return name
+
+    def body(self, name: str) -> None:
+        self.bodies.setdefault(name, [])
+
+    def revolute(self, body_a: str, body_b: str, point: str, axis_name: str, axis: ArrayLike) -> None:
+        self.body(body_a)
+        self.body(body_b)
+        self.axes[axis_name] = np.asarray(axis, dtype=float)
+        self.joints.append(Joint("revolute", body_a, body_b, point, (axis_name,)))
+
+    def universal(self, body_a: str, body_b: str, point: str, axes: tuple[tuple[str, ArrayLike], ...]) -> None:
+        self.body(body_a)
+        self.body(body_b)
+        for nm, u in axes:
+            self.axes[nm] = np.asarray(u, dtype=float)
+        self.joints.append(Joint("universal", body_a, body_b, point, tuple(nm for nm, _ in axes)))
+
+    def prismatic(self, prefix: str, body_a: str, body_b: str, centre: ArrayLike, axis: ArrayLike,
+                  size: float) -> None:
+        pts, first, second, bars = prismatic_bars(prefix, centre, axis, size)
+        self.points.update(pts)
+        self.bodies.setdefault(body_a, []).extend(first)
+        self.bodies.setdefault(body_b, []).extend(second)
+        self.bars.extend(bars)
+
+    def mechanism(self) -> Mechanism:
+        return Mechanism(3, self.points, {b: tuple(v) for b, v in self.bodies.items()}, joints=tuple(self.joints),
+                         bars=tuple(self.bars), ground="base", axes=self.axes)
+
+
+def _single(x: NDArray[np.float64], what: str) -> NDArray[np.float64]:
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"pose: {what} is not reachable (no real joint values)")
+    return x
+
+
+def schoenflies_mechanism(robot: Any, pose: Any, *, released: Sequence[int] = ()) -> Mechanism:
+    """Mechanism of an H4, I4, Par4 or Delta at a pose (seed 001 Fig. 5, seed 002 sec. 3; seed 003 sec. II).
+
+    Each chain's forearm is the spatial parallelogram of seed 001 Fig. 5: two
+    bars ``A_ij B_ij`` (``A_ij = A_i +- f_i/2``, ``B_ij = B_i +- f_i/2``,
+    :func:`parakin.robots.schoenflies_singularity.rod_endpoints`) between the
+    actuator-side bar (on the slide carriage or the arm) and the plate-side bar
+    (on a plate half).  The traveling plate:
+
+    - H4: a central bar ``C_1 C_2`` (``C_k = X + sigma_k g(tau)``) with
+      revolute joints of vertical axis to the two lateral bars (halves);
+    - I4: two halves on a prismatic joint along the slide axis
+      (:func:`prismatic_bars`); the rack and pinion only turns the tool with the
+      slide, it adds no constraint between the halves;
+    - Par4: two halves joined by a planar parallelogram, two rods ``C_1 C_2``
+      offset by ``+-w/2`` normal to ``g(tau0)`` (``w`` the span of the joint
+      offsets) with four vertical revolute joints; the belt and pulleys turn the
+      tool, they add no constraint;
+    - Delta: one rigid plate, forearm parallelograms along the motor axes, and
+      the tool shaft RUPUR (base motor R at the origin, Cardan U at the origin,
+      telescopic P, Cardan U at the plate point X with yokes in phase, tool R
+      about the vertical through X).
+
+    Actuators: a locked slide or arm is part of the base; a released slide is
+    a carriage on a prismatic joint (five bars, :func:`prismatic_bars`), a
+    released arm a revolute joint about its motor axis ``e_z x a_i``; the
+    Delta's fourth motor (index 3) is the revolute joint of the shaft.
+    """
+    if getattr(robot, "architecture", None) == "delta":
+        return _delta_mechanism(robot, pose, released)
+    from parakin.robots.schoenflies import internal_coordinate
+    from parakin.robots.schoenflies_robot import pose_array
+    from parakin.robots.schoenflies_singularity import rod_endpoints
+
+    g = robot.geometry
+    free = _check_released(released, 4)
+    x = pose_array(pose)
+    if x.shape != (4,):
+        raise ValueError(f"pose: expected a single pose, got batch shape {x.shape[:-1]}")
+    q = _single(robot.inverse_kinematics(pose).joints, "the pose")
+    A, B = rod_endpoints(g, x, q)
+    size = 0.25 * float(robot.characteristic_length)
+    tau = float(internal_coordinate(g, x[3]))
+    gv = np.array([np.cos(tau), np.sin(tau), 0.0]) if g.platform == "circular" else tau * g.internal_direction
+    halves = np.asarray(g.halves, dtype=int)
+    lever = np.array([g.lever[halves == k][0] for k in (0, 1)])
+    if not np.allclose(g.lever, lever[halves]):
+        raise ValueError(f"geometry.lever: the chains of one plate half need one lever, got {g.lever.tolist()}")
+    centres = x[:3] + lever[:, None] * gv
+    m = _Builder()
+    m.body("base")
+    for k in (0, 1):
+        m.point(f"C{k + 1}", centres[k], f"half{k + 1}")
+    for i in range(4):
+        half = f"half{halves[i] + 1}"
+        act = "base" if i not in free else f"actuator{i + 1}"
+        for j in (0, 1):
+            m.point(f"A{i + 1}{j + 1}", A[i, j], act)
+            m.point(f"B{i + 1}{j + 1}", B[i, j], half)
+            m.bars.append(Bar(f"A{i + 1}{j + 1}", f"B{i + 1}{j + 1}"))
+        if i in free:
+            if g.actuator == "linear":
+                m.prismatic(f"slide{i + 1}", "base", act, A[i].mean(axis=0), g.actuator_axes[i], size)
+            else:
+                m.point(f"P{i + 1}", g.base_points[i], "base", act)
+                m.revolute("base", act, f"P{i + 1}", f"motor{i + 1}", np.cross(_EZ, g.actuator_axes[i]))
+    if not g.coupled_halves:  # H4: central bar, revolute joints of vertical axis at C1, C2
+        for k in (0, 1):
+            m.bodies.setdefault("central bar", []).append(f"C{k + 1}")
+            m.revolute("central bar", f"half{k + 1}", f"C{k + 1}", f"z{k + 1}", _EZ)
+    elif g.platform == "linear":  # I4: prismatic joint between the halves
+        m.prismatic("plate slide", "half1", "half2", centres.mean(axis=0), g.internal_direction, size)
+    else:  # Par4: planar parallelogram of two rods C1 -> C2 offset along the normal of g(tau0)
+        normal = np.array([-np.sin(g.tau0), np.cos(g.tau0), 0.0])
+        offset = max(float(np.max(np.abs(g.offsets @ normal))), 0.5 * size)
+        for r, sign in enumerate((1.0, -1.0)):
+            rod = f"plate rod {r + 1}"
+            for k in (0, 1):
+                nm = m.point(f"E{k + 1}{r + 1}", centres[k] + sign * offset * normal, rod)
+                m.revolute(f"half{k + 1}", rod, nm, f"e{k + 1}{r + 1}", _EZ)
+    return m.mechanism()
+
+
+def _delta_mechanism(robot: Any, pose: Any, released: Sequence[int]) -> Mechanism:
+    """The Delta of :func:`schoenflies_mechanism`: arms, parallelograms, plate and the RUPUR tool shaft."""
+    from parakin.robots.schoenflies_robot import pose_array
+
+    g = robot.geometry
+    free = _check_released(released, 4)
+    x = pose_array(pose)
+    if x.shape != (4,):
+        raise ValueError(f"pose: expected a single pose, got batch shape {x.shape[:-1]}")
+    ik = robot.inverse_kinematics(pose)
+    q = _single(ik.joints, "the pose")
+    A, B = ik.details["actuator_points"], ik.details["platform_points"]
+    motor = np.cross(_EZ, g.axes)
+    size = 0.25 * float(robot.characteristic_length)
+    width = float(robot.parallelogram_width) if robot.parallelogram_width > 0 else 2.0 * size
+    m = _Builder()
+    m.body("base")
+    m.point("X", x[:3], "plate")
+    for i in range(3):
+        arm = "base" if i not in free else f"arm{i + 1}"
+        for j, sign in enumerate((0.5, -0.5)):
+            m.point(f"A{i + 1}{j + 1}", A[i] + sign * width * motor[i], arm)
+            m.point(f"B{i + 1}{j + 1}", B[i] + sign * width * motor[i], "plate")
+            m.bars.append(Bar(f"A{i + 1}{j + 1}", f"B{i + 1}{j + 1}"))
+        if i in free:
+            m.point(f"P{i + 1}", g.base_radius * g.axes[i], "base", arm)
+            m.revolute("base", arm, f"P{i + 1}", f"motor{i + 1}", motor[i])
+    # Tool shaft R-U-P-U-R: Cardan crosses with in-phase yokes (theta = q4).
+    origin = np.zeros(3)
+    drive = "base" if 3 not in free else "tool motor"
+    m.point("O", origin, "base", drive)
+    if 3 in free:
+        m.revolute("base", drive, "O", "motor4", _EZ)
+    shaft = _unit(x[:3] - origin, "pose: the tool shaft (plate point X at the base centre)")
+    ya = np.array([np.cos(q[3]), np.sin(q[3]), 0.0])
+    yb = _unit(np.cross(shaft, ya), "pose: the tool shaft along its yoke axis")
+    yd = _unit(np.cross(_EZ, yb), "pose: the tool shaft Cardan axis")
+    m.universal(drive, "upper shaft", "O", (("yoke1", ya), ("cross1", yb)))
+    m.prismatic("shaft slide", "upper shaft", "lower shaft", 0.5 * (origin + x[:3]), shaft, size)
+    m.universal("lower shaft", "tool", "X", (("cross2", yb), ("yoke2", yd)))
+    m.revolute("plate", "tool", "X", "tool axis", _EZ)
+    return m.mechanism()
+
+
+def brrps_mechanism(mode: Any, pose: Any, *, released: Sequence[int] = ()) -> Mechanism:
+    """Mechanism of a 4- or 5-bRRPS clutch mode at a pose (thesis sec. 3.1, Fig. 3.1; seed 003 sec. II).
+
+    Leg ``i`` is the body ``{a_i, b_i}`` (cylinder and locked piston), spherical
+    at ``b_i`` on the platform.  Clutch engaged (``i`` in ``mode.locked``): the
+    first revolute joint (about ``z``) is rigid, the leg turns on the base by
+    the revolute joint of axis ``w_1i(phi_i)`` at ``a_i`` (an RPS leg, which stays
+    in its plane).  Clutch released: a U joint, and with a locked actuator the
+    UPS leg constrains only ``|b_i - a_i|``, a bar.  The locked angles are those
+    of the pose (:meth:`NBRRPS.configuration`), so the pose is on the mode's
+    manifold by construction.  A released actuator of an RPS leg splits it into
+    cylinder and piston on a prismatic joint along the leg
+    (:func:`prismatic_bars`); a released UPS leg constrains nothing.
+    """
+    robot = mode.robot
+    free = _check_released(released, robot.n_legs)
+    world = np.asarray(robot.legs(pose)[3], dtype=float)
+    if world.shape != (robot.n_legs, 3):
+        raise ValueError(f"pose: expected a single pose, got platform points of shape {world.shape}")
+    angles = robot.configuration(pose).angles
+    a = np.asarray(robot.base_points, dtype=float)
+    size = 0.25 * float(robot.characteristic_length)
+    m = _Builder()
+    m.body("base")
+    for i in range(robot.n_legs):
+        ai = m.point(f"a{i + 1}", a[i], "base")
+        bi = m.point(f"b{i + 1}", world[i], "platform")
+        if i not in mode.locked:
+            if i not in free:
+                m.bars.append(Bar(ai, bi))
+            continue
+        leg = f"leg{i + 1}"
+        piston = leg if i not in free else f"piston{i + 1}"
+        m.bodies.setdefault(leg, []).append(ai)
+        m.bodies.setdefault(piston, []).append(bi)
+        w = np.array([np.cos(angles[i]), np.sin(angles[i]), 0.0])
+        m.revolute("base", leg, ai, f"w{i + 1}", w)
+        if i in free:
+            m.prismatic(f"leg slide {i + 1}", leg, piston, 0.5 * (a[i] + world[i]), world[i] - a[i], size)
+        m.joints.append(Joint("spherical", piston, "platform", bi))
+    return m.mechanism()
+
+
+def linapod_mechanism(robot: Any, state: Any, pose: Any, *, released: Sequence[str] = ()) -> Mechanism:
+    """Mechanism of the linapod in a housing state at a pose: the 6-US structure (thesis sec. 2.3).
+
+    With the housings fixed, leg ``i`` is a U-S link of fixed length between
+    the U-joint centre ``(x, y, h_i)`` of its housing and the platform's
+    spherical joint ``b_i``: a bar (:func:`leg_mechanism`).  ``released`` names
+    racks (``"I"``, ``"II"``) that the motor drives: a released rack is a body
+    on a prismatic joint along its guide (x for I, y for II) that carries the
+    U joints of its housings and, by rule 3 of sec. 2.2, of the housing at the
+    crossing.  The one motor drives one rack at a time, so at most one rack is
+    released in a real transition; both are allowed here.
+    """
+    st = robot.state_of(state)
+    robot.check_state(st)
+    racks = set()
+    for r in released:
+        if r not in ("I", "II"):
+            raise ValueError(f"released: expected rack 'I' or 'II', got {r!r}")
+        racks.add(r)
+    centres = np.asarray(robot.universal_joint_centres(st), dtype=float)
+    pose_points = np.asarray(pose.position, dtype=float)[None, :] + robot.platform_points @ np.asarray(pose.rotation).T
+    if not racks:
+        return leg_mechanism(centres, pose_points)
+    size = 0.25 * float(robot.characteristic_length)
+    m = _Builder()
+    m.body("base")
+    towed = {"X"}
+    for r in sorted(racks):
+        axis = np.eye(3)[0 if r == "I" else 1]
+        m.prismatic(f"rack {r}", "base", f"rack {r}", np.zeros(3), axis, size)
+    for i, (rack, _) in enumerate(st.housings):
+        holder = f"rack {rack}" if rack in racks else "base"
+        if rack in towed:
+            # At the crossing the housing follows the moving rack (rule 3); both moving is not a transition.
+            holder = f"rack {sorted(racks)[0]}"
+        u = m.point(f"u{i + 1}", centres[i], holder)
+        b = m.point(f"b{i + 1}", pose_points[i], "platform")
+        m.bars.append(Bar(u, b))
+    return m.mechanism()
+
+
+def nspu_mechanism(robot: Any, pose: Any, *, released: Sequence[int] = ()) -> Mechanism:
+    """Mechanism of the 3-nSPU with its legs locked: the holonomic part only (thesis ch. 5).
+
+    Limb ``i`` runs from the centre ``a_i`` of its ball (the nS joint) through the
+    actuated prismatic joint to the U joint ``b_i`` on the platform.  The ball
+    turns freely as a spherical joint as far as positions go; the rollers'
+    no-slip condition (eq. (5.9)) bounds only the velocities, a non-holonomic
+    constraint that is not a bar.  With the leg locked, the S-P-U limb is a bar
+    ``a_i b_i`` (the U joint takes the limb's spin).  The framework is
+    therefore never rigid: it has ``6 - 3 = 3`` flexes, the platform twists that
+    the roller rows ``[S J]`` of ``M`` (eq. (5.11)) then restrict.
+    """
+    R = np.asarray(pose.rotation, dtype=float)
+    b = np.asarray(pose.position, dtype=float)[None, :] + robot.platform_points @ R.T
+    return leg_mechanism(robot.base_points, b, released=released)
+
+
+def ns2ups_mechanism(robot: Any, pose: Any, *, released: Sequence[int] = ()) -> Mechanism:
+    """Mechanism of the nS-2UPS with its legs locked: central spherical joint and two bars (thesis sec. 7.2).
+
+    The sphere at the origin is a spherical joint as far as positions go; the
+    rolling disk's condition ``r_hat . omega = 0`` (third row of ``J``, eq. (7.3))
+    is non-holonomic, not a bar.  Two locked UPS legs are two bars, so the
+    framework has ``3 - 2 = 1`` flex, the rotation that the disk forbids only
+    instantaneously.
+    """
+    R = np.asarray(pose.rotation, dtype=float)
+    b = robot.platform_points @ R.T
+    return leg_mechanism(robot.base_points, b, centre=np.zeros(3), released=released)
+
+
+def robot_mechanism(robot: Any, pose: Any, *, mode: str | None = None, released: Sequence[Any] = ()) -> Mechanism:
+    """The mechanism of any parakin robot at one pose, by architecture (seed 003 sec. II).
+
+    Parameters
+    ----------
+    robot
+        A robot of the catalog (or a bRRPS mode).
+    pose : Pose
+        One pose in the robot's task space.
+    mode : str, optional
+        Switched robots: the bRRPS clutch mode (``locked-1-2``; default the
+        first of ``robot.modes()``) or the linapod housing state (default its
+        home state).
+    released : sequence
+        Actuators left free: 0-based indices, or rack labels for the linapod.
+
+    Raises ValueError for robots without a framework and for unreachable poses.
+    """
+    arch = getattr(robot, "architecture", "")
+    if arch in ("h4", "i4", "par4", "delta"):
+        return schoenflies_mechanism(robot, pose, released=released)
+    if arch == "nbrrps":
+        name = mode if mode is not None else robot.modes()[0]
+        if name not in robot.modes():
+            raise ValueError(f"mode: {name!r} is not a mode of {robot.name} (modes: {', '.join(robot.modes())})")
+        return brrps_mechanism(robot.mode(name), pose, released=released)
+    if arch == "nbrrps-mode":
+        return brrps_mechanism(robot, pose, released=released)
+    if arch == "linapod":
+        return linapod_mechanism(robot, robot.home_state if mode is None else mode, pose, released=released)
+    if arch == "3-nspu":
+        return nspu_mechanism(robot, pose, released=released)
+    if arch == "ns2ups":
+        return ns2ups_mechanism(robot, pose, released=released)
+    if mode is not None:
+        raise ValueError(f"mode: {robot.name} ({arch}) has no modes")
+    base = getattr(robot, "base_points", None)
+    world = getattr(robot.inverse_kinematics(pose), "details", {}).get("platform_points_world")
+    if world is None or base is None or np.shape(base)[-1:] != (3,):
+        raise ValueError(f"robot: {robot.name} ({arch}) has no bar-and-joint framework")
+    centre = np.zeros(3) if robot.task_space is TaskSpace.SO3 else None
+    return leg_mechanism(base, world, centre=centre, released=released)
+
+
+def robot_framework(robot: Any, pose: Any, *, mode: str | None = None,
+                    released: Sequence[Any] = ()) -> tuple[Framework, tuple[str, ...]]:
+    """Framework of any parakin robot at one pose (:func:`robot_mechanism` then :func:`mechanism_framework`).
+
+    The redundant robots of seed 003 build their own (``robot.framework(pose)``).
+    """
+    if hasattr(robot, "framework"):
+        if mode is not None or released:
+            raise ValueError(f"{robot.name}: mode and released do not apply to its framework")
+        return robot.framework(pose)
+    return mechanism_framework(robot_mechanism(robot, pose, mode=mode, released=released))

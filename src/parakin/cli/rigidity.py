@@ -2,8 +2,9 @@
 
 ``parakin rigidity FRAMEWORK.json`` analyses a bar-and-joint framework file
 ``{"dimension", "vertices", "edges", "pinned"}``; ``parakin rigidity ROBOT
-[--pose P]`` builds the framework of a robot at a pose (the redundant robots
-of seed 003 and the SPS-leg families: Gough-Stewart, S-3SPS) and analyses it;
+[--pose P] [--mode M]`` builds the framework of any catalog robot at a pose
+with its actuators locked (:func:`parakin.analysis.bodies.robot_framework`;
+``--mode`` the bRRPS clutch mode or the linapod housing state) and analyses it;
 ``--points FILE`` / ``--path FILE`` give a redundant robot's configuration by
 its joint points and print the three tests of seed 003 sec. V (eliminated
 Jacobian, unreduced system, rigidity matrix), ``--plot out.png`` the figure
@@ -18,15 +19,16 @@ from typing import Annotated, Any, Optional
 import numpy as np
 import typer
 
-from parakin.analysis.bodies import leg_mechanism, mechanism_framework
+from parakin.analysis.bodies import robot_framework
 from parakin.analysis.rigidity import DEFAULT_RTOL, Framework, analyze_rigidity
 from parakin.cli.common import emit, fail_input, handles_input_errors, print_mapping, robot_from
 from parakin.cli.main import app
-from parakin.geometry.pose import Pose, TaskSpace
+from parakin.geometry.pose import Pose
 from parakin.model.errors import InputError
 from parakin.model.poses import parse_pose, read_json_argument
+from parakin.robots.protocols import RobotKind
 
-__all__ = ["framework_payload", "points_payload", "robot_framework_at", "rigidity_command"]
+__all__ = ["default_pose", "framework_payload", "points_payload", "robot_framework_at", "rigidity_command"]
 
 
 def framework_payload(framework: Framework, *, rtol: float = DEFAULT_RTOL) -> dict[str, Any]:
@@ -50,26 +52,29 @@ def framework_payload(framework: Framework, *, rtol: float = DEFAULT_RTOL) -> di
     }
 
 
-def robot_framework_at(robot: Any, pose: Pose) -> Framework:
-    """Framework of a robot at one pose: the family's own ``framework(pose)`` or its locked SPS legs.
+def robot_framework_at(robot: Any, pose: Pose, mode: str | None = None) -> Framework:
+    """Framework of a robot at one pose with its actuators locked (:func:`parakin.analysis.bodies.robot_framework`).
 
-    Raises InputError for families that have neither.
+    ``mode``: the clutch mode of a bRRPS or the housing state of the linapod.
+    Raises InputError for robots without a framework and for unreachable poses.
     """
-    if hasattr(robot, "framework"):
-        return robot.framework(pose)[0]
-    ik_details = getattr(robot.inverse_kinematics(pose), "details", {})
-    world = ik_details.get("platform_points_world")
-    base = getattr(robot, "base_points", None)
-    if world is None or base is None or np.shape(base)[-1:] != (3,):
-        raise InputError(
-            f"{robot.name} ({robot.architecture}) has no bar-and-joint framework; "
-            "available for the redundant-* robots and the SPS-leg families (Gough-Stewart, S-3SPS)"
-        )
-    centre = np.zeros(3) if robot.task_space is TaskSpace.SO3 else None
     try:
-        return mechanism_framework(leg_mechanism(base, world, centre=centre))[0]
+        return robot_framework(robot, pose, mode=mode)[0]
     except ValueError as exc:
-        raise InputError(f"pose: {exc}") from None
+        text = str(exc)
+        named = text.startswith(("pose:", "mode:", "released:", "robot:"))
+        raise InputError(text if named else f"pose: {text}") from None
+
+
+def default_pose(robot: Any) -> Pose:
+    """The robot's home; the reference orientation of an nS-2UPS; InputError for a robot with neither."""
+    home = getattr(robot, "home", None)
+    if home is not None:
+        return home
+    reference = getattr(robot, "reference_orientation", None)
+    if reference is not None:
+        return Pose.from_quaternion(None, np.asarray(reference, dtype=float))
+    raise InputError(f"--pose: {robot.name} ({robot.architecture}) has no home pose; give --pose")
 
 
 def points_payload(robot: Any, points: str | None, path: str | None, plot: Path | None) -> dict[str, Any]:
@@ -116,6 +121,9 @@ def rigidity_command(
         str, typer.Argument(help="A framework JSON file, a catalog robot name or a robot YAML file.")
     ],
     pose: Annotated[Optional[str], typer.Option("--pose", help="Pose (JSON or @file.json) of a robot; default its home.")] = None,
+    mode: Annotated[
+        Optional[str], typer.Option("--mode", help="bRRPS: clutch mode (default the first); linapod: housing state (default home).")
+    ] = None,
     points: Annotated[
         Optional[str], typer.Option("--points", help="Redundant robots: one configuration, {point name: coordinates} (file or JSON).")
     ] = None,
@@ -131,8 +139,8 @@ def rigidity_command(
         fail_input(f"--rtol: expected a number in (0, 1), got {rtol}")
     file = Path(target)
     if file.suffix.lower() == ".json":
-        if pose is not None or points is not None or path is not None or plot is not None:
-            fail_input("--pose, --points, --path and --plot apply to robots, not to a framework file")
+        if pose is not None or mode is not None or points is not None or path is not None or plot is not None:
+            fail_input("--pose, --mode, --points, --path and --plot apply to robots, not to a framework file")
         obj = read_json_argument(f"@{file}", "framework")
         try:
             fw = Framework.from_json(obj)
@@ -142,12 +150,21 @@ def rigidity_command(
         return
     robot = robot_from(target)
     if points is not None or path is not None:
-        if pose is not None:
-            fail_input("--pose cannot be combined with --points or --path")
+        if pose is not None or mode is not None:
+            fail_input("--pose and --mode cannot be combined with --points or --path")
         emit(points_payload(robot, points, path, plot), robot.name, as_json, print_mapping)
         return
     if plot is not None:
         fail_input("--plot needs --path")
-    p = robot.home if pose is None else parse_pose(pose, robot.task_space)
-    fw = robot_framework_at(robot, p)
-    emit({"pose": p.to_json(), **framework_payload(fw, rtol=rtol)}, robot.name, as_json, print_mapping)
+    p = default_pose(robot) if pose is None else parse_pose(pose, robot.task_space)
+    fw = robot_framework_at(robot, p, mode)
+    head: dict[str, Any] = {"pose": p.to_json()}
+    if robot.kind is RobotKind.SWITCHED:
+        head["mode"] = mode if mode is not None else _default_mode(robot)
+    emit({**head, **framework_payload(fw, rtol=rtol)}, robot.name, as_json, print_mapping)
+
+
+def _default_mode(robot: Any) -> str:
+    """The mode :func:`parakin.analysis.bodies.robot_mechanism` takes when ``--mode`` is not given."""
+    state = getattr(robot, "home_state", None)
+    return state.name() if state is not None else robot.modes()[0]
