@@ -224,6 +224,9 @@ def workspace_report(robot: NS2UPSRobot, request: WorkspaceRequest) -> dict[str,
         raise InputError(f"--sweep: {robot.name} has one sweep, {SWEEP!r} (or 'orientation'), got {sweep!r}")
     if request.options.get("pose") is not None:
         raise InputError(f"--pose: the {SWEEP} sweep of {robot.name} covers every orientation and holds no pose")
+    fmt = request.options.get("format", "png")
+    if fmt not in ("png", "pdf", "svg"):
+        raise InputError(f"--format must be png, pdf or svg, got {fmt!r}")
     n = int(request.resolution)
     if not 3 <= n <= MAX_RESOLUTION:
         raise InputError(f"--resolution must be between 3 and {MAX_RESOLUTION} for {robot.name}, got {n}")
@@ -265,11 +268,14 @@ def workspace_report(robot: NS2UPSRobot, request: WorkspaceRequest) -> dict[str,
     }
     payload: dict[str, Any] = {"summary": summary}
     if request.output is not None:
-        payload["files"] = _write_files(robot, ws, summary, Path(request.output))
+        payload["files"] = _write_files(robot, ws, summary, Path(request.output), fmt)
     return payload
 
 
-def _write_files(robot: NS2UPSRobot, ws: OrientationWorkspace, summary: dict[str, Any], out: Path) -> dict[str, str]:
+def _write_files(robot: NS2UPSRobot, ws: OrientationWorkspace, summary: dict[str, Any], out: Path,
+                 fmt: str = "png") -> dict[str, str]:
+    """The .npz and, per figure, the static ``fmt`` (png, pdf or svg) and HTML files; keys
+    ``"npz"``, ``"<figure_>png"`` (or pdf/svg) and ``"<figure_>html"``."""
     from parakin.viz.orienting_figures import plot_workspace_html, plot_workspace_png
 
     stem = out / f"{robot.name}-{SWEEP}-workspace"
@@ -281,9 +287,9 @@ def _write_files(robot: NS2UPSRobot, ws: OrientationWorkspace, summary: dict[str
     files = {"npz": str(save_npz(ws, stem.with_suffix(".npz"), summary))}
     for key, (layers, title) in figures.items():
         suffix = f"-{key.rstrip('_')}" if key else ""
-        png = plot_workspace_png(ws, f"{stem}{suffix}.png", layers=layers, title=f"{robot.name}: {title}")
+        static = plot_workspace_png(ws, f"{stem}{suffix}.{fmt}", layers=layers, title=f"{robot.name}: {title}")
         html = plot_workspace_html(ws, f"{stem}{suffix}.html", layers=layers, title=f"{robot.name}: {title}")
-        files[f"{key}png"], files[f"{key}html"] = str(png), str(html)
+        files[f"{key}{fmt}"], files[f"{key}html"] = str(static), str(html)
     return files
 
 

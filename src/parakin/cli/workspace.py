@@ -71,13 +71,19 @@ def run_workspace(
         )
 
 
-def write_outputs(result: WorkspaceResult, output: Path, stem: str) -> dict[str, str]:
-    """Save the sweep as .npz, a PNG of slices and an interactive HTML view."""
+FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def write_outputs(result: WorkspaceResult, output: Path, stem: str, fmt: str = "png") -> dict[str, str]:
+    """Save the sweep as .npz, a static figure of slices (``fmt``: png, pdf or svg) and an
+    interactive HTML view; the keys are ``"npz"``, ``fmt`` and ``"html"``."""
     from parakin.viz.workspace_plots import plot_slices, workspace_html
 
+    if fmt not in FIGURE_FORMATS:
+        raise ValueError(f"fmt must be one of {FIGURE_FORMATS}, got {fmt!r}")
     files = {
         "npz": str(result.save_npz(output / f"{stem}.npz")),
-        "png": str(plot_slices(result, output / f"{stem}.png")),
+        fmt: str(plot_slices(result, output / f"{stem}.{fmt}")),
         "html": str(workspace_html(result, output / f"{stem}.html")),
     }
     return files
@@ -101,17 +107,22 @@ def workspace_command(
         Optional[str], typer.Option("--pose", help="Orientation (position sweep) or position (orientation sweep) to hold.")
     ] = None,
     threshold: Annotated[float, typer.Option(help="Singular if the inverse condition number is below this.")] = 0.01,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Directory for .npz, .png and .html.")] = None,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Directory for .npz, the figure and .html.")] = None,
+    fmt: Annotated[str, typer.Option("--format", help="Static figure format with --output: png, pdf or svg.")] = "png",
     as_json: Annotated[bool, typer.Option("--json", help="Print exactly one JSON object on stdout.")] = False,
 ) -> None:
     """Sweep a grid of poses and count, per constraint, the poses that satisfy it."""
     r = robot_from(robot)
     if not 0.0 <= threshold <= 1.0:
         fail_input(f"--threshold must be in [0, 1], got {threshold}")
+    if fmt not in FIGURE_FORMATS:
+        fail_input(f"--format must be one of {', '.join(FIGURE_FORMATS)}, got {fmt!r}")
     special = custom_workspace(r.architecture)
     if special is not None:
         # A family with its own workspace representation (e.g. the nS-2UPS (e_x, e_y, gamma)).
-        options = {"sweep": sweep, "pose": pose} if sweep or pose else {}
+        options = {k: v for k, v in {"sweep": sweep, "pose": pose, "format": fmt}.items() if v is not None}
+        if fmt == "png":
+            options.pop("format")  # the default: families without static figures need not know the option
         request = WorkspaceRequest(resolution, threshold, output, None, options)
         emit(special(r, request), r.name, as_json, print_mapping)
         return
@@ -139,5 +150,5 @@ def workspace_command(
         result = run_workspace(r, "orientation", resolution, threshold, box=box, position=position)
     payload: dict[str, Any] = {"summary": result.summary()}
     if output is not None:
-        payload["files"] = write_outputs(result, output, f"{r.name}-{sweep}-workspace")
+        payload["files"] = write_outputs(result, output, f"{r.name}-{sweep}-workspace", fmt)
     emit(payload, r.name, as_json, print_mapping)
