@@ -83,3 +83,24 @@ def test_animation_plays_and_moves_the_platform(site, page):
     after = page.evaluate("() => document.getElementById('scene').data.map(t => t.z.slice())")
     assert after != before  # the platform moved
     assert not page.errors, page.errors
+
+
+def test_maneuver_animation_plays(site, page):
+    """A planned maneuver (nS-2UPS, thesis ch. 8) is an animation whose play button moves the platform."""
+    pages = [p for p in sorted((site / "robots").glob("*.html")) if 'id="maneuver-' in p.read_text()]
+    assert pages, "no robot page of the browser report has a maneuver animation"
+    path = next((p for p in pages if p.stem.startswith("ns2ups")), pages[0])
+    _open(page, path)
+    div = page.evaluate("() => document.querySelector('div.plot[id^=\"maneuver-\"]').id")
+    assert int(page.get_attribute(f"#{div}", "data-frames")) > 1
+    before = page.evaluate(f"() => document.getElementById('{div}').data.map(t => t.x.slice())")
+    page.evaluate(
+        f"() => {{ window.__mframes = []; document.getElementById('{div}')"
+        ".on('plotly_animatingframe', e => window.__mframes.push(e.name)); }"
+    )
+    page.locator(f"#{div} .updatemenu-button", has_text="play").click()
+    page.wait_for_function("() => window.__mframes.length >= 3", timeout=120_000)
+    after = page.evaluate(f"() => document.getElementById('{div}').data.map(t => t.x.slice())")
+    assert after != before  # the platform turned
+    assert page.locator("section.family table.parameters").count() >= 1  # the page says what it used
+    assert not page.errors, page.errors

@@ -17,12 +17,16 @@ from parakin.examples.registry import SeedExample
 from parakin.report import ReportOptions, build_site
 
 FAST = ReportOptions(resolution=5, frames=4)
+NO_SECTIONS = ReportOptions(resolution=5, frames=4, sections=False)  # tests/report/test_sections.py has those
 
 
 @pytest.fixture
 def fake_examples(monkeypatch):
-    """Three examples: one agreeing, one disagreeing, one whose computation raises."""
-    import parakin.examples.catalog  # noqa: F401  (load the built-in ones first)
+    """Three examples only: one agreeing, one disagreeing, one whose computation raises (the built-in
+    ones are left out: some take tens of seconds; the browser tests check the full table)."""
+    import parakin.examples.catalog  # noqa: F401  (load the built-in ones first, then hide them)
+
+    monkeypatch.setattr(registry, "_REGISTRY", {})
 
     def boom():
         raise RuntimeError("solver exploded")
@@ -42,7 +46,7 @@ def _rows(html: str) -> list[str]:
 
 
 def test_site_layout_and_shared_plotly(tmp_path, fake_examples):
-    summary = build_site(["hexapod", "ns2ups", "3nspu"], tmp_path, FAST, command="test")
+    summary = build_site(["hexapod", "ns2ups", "3nspu"], tmp_path, NO_SECTIONS, command="test")
     assert (tmp_path / "index.html").is_file()
     for name in ("hexapod", "ns2ups", "3nspu"):
         assert (tmp_path / "robots" / f"{name}.html").is_file()
@@ -78,8 +82,8 @@ def test_examples_tables_one_row_per_example_green_or_red(tmp_path, fake_example
     assert summary["errors"] == 1 and summary["examples_agreeing"] == sum(r["agrees"] for r in summary["examples"])
 
 
-def test_workspace_section_says_it_is_reduced(tmp_path):
-    summary = build_site(["stewart-6-3", "ns2ups"], tmp_path, FAST)
+def test_workspace_section_says_it_is_reduced(tmp_path, no_examples):
+    summary = build_site(["stewart-6-3", "ns2ups"], tmp_path, NO_SECTIONS)
     html = (tmp_path / "robots" / "stewart-6-3.html").read_text()
     assert "reduced resolution: 5 points per axis (125 poses)" in html
     assert 'id="workspace"' in html and 'id="scene"' in html
@@ -90,7 +94,7 @@ def test_workspace_section_says_it_is_reduced(tmp_path):
     assert "reduced resolution (5 points per axis)" in (tmp_path / "robots" / "ns2ups.html").read_text()
 
 
-def test_a_robot_that_fails_to_load_is_an_error_row(tmp_path):
+def test_a_robot_that_fails_to_load_is_an_error_row(tmp_path, no_examples):
     bad = tmp_path / "broken.yaml"
     bad.write_text("name: broken\narchitecture: no-such-family\n")
     summary = build_site([str(bad), "s-3sps"], tmp_path / "site", FAST)
@@ -111,7 +115,7 @@ def test_options_are_checked():
 runner = CliRunner()
 
 
-def test_cli_report_json(tmp_path):
+def test_cli_report_json(tmp_path, no_examples):
     result = runner.invoke(app, ["report", "hexapod", "delta", "-o", str(tmp_path), "--resolution", "4",
                                  "--frames", "3", "--json"])
     assert result.exit_code == 0, result.output
@@ -129,7 +133,7 @@ def test_cli_report_bad_robot_is_exit_2(tmp_path):
     assert not (tmp_path / "index.html").exists()
 
 
-def test_every_catalog_robot_builds_without_section_errors(tmp_path):
+def test_every_catalog_robot_builds_without_section_errors(tmp_path, no_examples):
     """Each catalog robot gets its page with a 3-D view; the only errors allowed are files that do not load."""
     from parakin.model import catalog
 
@@ -144,7 +148,7 @@ def test_every_catalog_robot_builds_without_section_errors(tmp_path):
             assert row["scene_frames"] >= 1, row
 
 
-def test_static_figures_are_written_and_shown(tmp_path):
+def test_static_figures_are_written_and_shown(tmp_path, no_examples):
     build_site(["s-3sps"], tmp_path, ReportOptions(resolution=4, frames=2, static_figures=True))
     png = tmp_path / "robots" / "s-3sps" / "workspace.png"
     assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

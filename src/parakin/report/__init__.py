@@ -5,12 +5,16 @@
   the inverse kinematics;
 * :mod:`parakin.report.figures` -- plotly figures (scene animation, workspace cloud);
 * :mod:`parakin.report.pages` -- the HTML templates;
+* :mod:`parakin.report.sections` -- the per-family sections (maneuvers, family figures):
+  :func:`register_section`, the modules ``parakin.report.sections_<family>``;
 * :mod:`parakin.report.site` -- :func:`build_site`, which writes the site.
 
 See ``docs/report.md``.
 """
 
 from parakin.report.scene import generic_scene, robot_scene, validate_scene
+from parakin.report.sections import register_section, run_sections, sections_for
 from parakin.report.site import ReportOptions, build_site
 
-__all__ = ["ReportOptions", "build_site", "generic_scene", "robot_scene", "validate_scene"]
+__all__ = ["ReportOptions", "build_site", "generic_scene", "register_section", "robot_scene", "run_sections",
+           "sections_for", "validate_scene"]

@@ -52,8 +52,12 @@ def _bounds(scene: Scene) -> list[list[float]]:
     return [[float(a - pad), float(b + pad)] for a, b in zip(lo, hi)]
 
 
-def scene_figure(scene: Scene, title: str) -> dict[str, Any]:
-    """A plotly figure (as a dict) of the scene; frames, a slider and play/pause when it has several."""
+def scene_figure(scene: Scene, title: str, slider_values: Any = None, slider_prefix: str | None = None) -> dict[str, Any]:
+    """A plotly figure (as a dict) of the scene; frames, a slider and play/pause when it has several.
+
+    The slider shows ``slider_values`` (one per frame; default the path parameter in [-1, 1])
+    after ``slider_prefix``.
+    """
     frames = scene["frames"]
     ranges = _bounds(scene)
     layout: dict[str, Any] = {
@@ -70,7 +74,10 @@ def scene_figure(scene: Scene, title: str) -> dict[str, Any]:
     if len(frames) > 1:
         names = [f"f{k}" for k in range(len(frames))]
         # The slider shows the path parameter; the title of each frame gives its pose.
-        values = np.linspace(-1.0, 1.0, len(frames))
+        values = np.linspace(-1.0, 1.0, len(frames)) if slider_values is None else np.asarray(slider_values, float)
+        if values.shape != (len(frames),):
+            raise ValueError(f"slider_values: expected {len(frames)} values, got shape {values.shape}")
+        prefix = slider_prefix or f"path parameter ({scene['slider'] or 'pose'}), -1 to 1: "
         figure["frames"] = [
             {"name": n, "data": _frame_traces(f), "layout": {"title": {"text": f"{title}: {f['label']}"}}}
             for n, f in zip(names, frames)
@@ -79,9 +86,10 @@ def scene_figure(scene: Scene, title: str) -> dict[str, Any]:
         step_args = {"mode": "immediate", "frame": {"duration": 0, "redraw": True}, "transition": {"duration": 0}}
         layout["sliders"] = [{
             "active": 0,
-            "currentvalue": {"prefix": f"path parameter ({scene['slider'] or 'pose'}), -1 to 1: "},
+            "currentvalue": {"prefix": prefix},
             "pad": {"t": 30},
-            "steps": [{"label": f"{v:+.1f}", "method": "animate", "args": [[n], step_args]} for n, v in zip(names, values)],
+            "steps": [{"label": f"{v:+.1f}" if slider_values is None else f"{v:.3g}", "method": "animate",
+                       "args": [[n], step_args]} for n, v in zip(names, values)],
         }]
         play = {"frame": {"duration": 120, "redraw": True}, "fromcurrent": True, "transition": {"duration": 0}}
         layout["updatemenus"] = [{
@@ -125,3 +133,52 @@ def workspace_figure(result: WorkspaceResult) -> dict[str, Any]:
                   **{f"{a}axis": {"title": {"text": f"{n} ({units})"}} for a, n in zip("xyz", names)}},
     }
     return {"data": [trace], "layout": layout}
+
+
+def line_figure(x: Any, series: dict[str, Any], title: str, xtitle: str, ytitle: str,
+                vlines: list[tuple[float, str]] | None = None, hlines: list[tuple[float, str]] | None = None,
+                log: bool = False, mode: str = "lines",
+                markers: dict[str, tuple[Any, Any]] | None = None) -> dict[str, Any]:
+    """A 2-D plot (SVG) of ``series`` (name -> y values, or ``(x, y)`` for a series with its own
+    abscissa; NaN drawn as gaps) against ``x``.
+
+    ``vlines`` / ``hlines``: dashed marker lines ``(value, label)`` (e.g. singularity crossings, zero);
+    ``markers``: name -> ``(x, y)`` points drawn as crosses with a legend entry (events on the curves).
+    """
+    xs = np.asarray(x, dtype=float).tolist()
+    data = []
+    for k, (name, y) in enumerate(series.items()):
+        own = xs
+        if isinstance(y, tuple):
+            own, y = np.asarray(y[0], dtype=float).tolist(), y[1]
+        ys = [None if not np.isfinite(v) else float(v) for v in np.asarray(y, dtype=float).ravel()]
+        if len(ys) != len(own):
+            raise ValueError(f"series {name!r}: {len(ys)} values for {len(own)} x values")
+        data.append({"type": "scatter", "mode": mode, "name": name, "x": own, "y": ys,
+                     "line": {"color": _PALETTE[k % len(_PALETTE)]}})
+    for k, (name, (mx, my)) in enumerate((markers or {}).items()):
+        data.append({"type": "scatter", "mode": "markers", "name": name,
+                     "x": np.asarray(mx, dtype=float).ravel().tolist(), "y": np.asarray(my, dtype=float).ravel().tolist(),
+                     "marker": {"symbol": "x" if k == 0 else "diamond-open", "size": 10, "color": "#a00" if k == 0 else "#000"}})
+    shapes, notes = [], []
+    for value, label in vlines or []:
+        shapes.append({"type": "line", "xref": "x", "yref": "paper", "x0": value, "x1": value, "y0": 0, "y1": 1,
+                       "line": {"dash": "dash", "color": "#a00", "width": 1}})
+        notes.append({"x": value, "y": 1, "xref": "x", "yref": "paper", "text": label, "showarrow": False,
+                      "yanchor": "bottom", "font": {"size": 10, "color": "#a00"}})
+    for value, label in hlines or []:
+        shapes.append({"type": "line", "xref": "paper", "yref": "y", "x0": 0, "x1": 1, "y0": value, "y1": value,
+                       "line": {"dash": "dot", "color": "#555", "width": 1}})
+        if label:
+            notes.append({"x": 1, "y": value, "xref": "paper", "yref": "y", "text": label, "showarrow": False,
+                          "xanchor": "right", "yanchor": "bottom", "font": {"size": 10}})
+    layout = {
+        "title": {"text": title},
+        "margin": {"l": 60, "r": 20, "t": 50, "b": 50},
+        "xaxis": {"title": {"text": xtitle}},
+        "yaxis": {"title": {"text": ytitle}, **({"type": "log"} if log else {})},
+        "shapes": shapes,
+        "annotations": notes,
+        "legend": {"orientation": "h", "y": -0.2},
+    }
+    return {"data": data, "layout": layout}

@@ -188,6 +188,42 @@ API (<code>parakin examples --json</code> prints the same).</p>
 """
 
 
+def family_sections(sections: list[dict[str, Any]]) -> str:
+    """The per-family sections (:mod:`parakin.report.sections`): heading, note, parameters, figures, table.
+
+    Markup: ``section.family`` per section (``data-title``), a ``table.parameters``; a section that
+    raised is a ``p.error``.
+    """
+    if not sections:
+        return ""
+    parts = ["<h2>Maneuvers and family figures</h2>"]
+    for s in sections:
+        parts.append(f'<section class="family" data-title="{escape(s["title"])}"><h3>{escape(s["title"])}</h3>')
+        if s.get("error"):
+            parts.append(f'<p class="error">Section failed: {escape(s["error"])}</p></section>')
+            continue
+        if s.get("note"):
+            parts.append(f'<p class="note">{escape(s["note"])}</p>')
+        for f in s.get("figures", []):
+            parts.append(plot(f["id"], f["figure"], f.get("kind", "2d")))
+            if int(len(f["figure"].get("frames", []))) > 1:
+                parts.append('<p class="note">The play button and the slider run the maneuver.</p>')
+        table = s.get("table")
+        if table:
+            head = "".join(f"<th>{escape(str(c))}</th>" for c in table["columns"])
+            body = "".join("<tr>" + "".join(f'<td class="num">{escape(short(v))}</td>' for v in row) + "</tr>"
+                           for row in table["rows"])
+            parts.append(f'<div class="wide"><table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>')
+        params = s.get("parameters") or {}
+        cells = "".join(f"<tr><td>{escape(str(k))}</td><td class=\"num\">{escape(short(v))}</td></tr>"
+                        for k, v in params.items())
+        seconds = s.get("seconds")
+        took = f" Computed in {seconds:.2f} s." if isinstance(seconds, (int, float)) else ""
+        parts.append(f'<p class="note">Parameters used.{took}</p><table class="parameters"><tbody>{cells}</tbody></table>')
+        parts.append("</section>")
+    return "\n".join(parts)
+
+
 def robot_body(r: dict[str, Any], rows: list[dict[str, Any]], meta: dict[str, Any]) -> str:
     """One robot's page: description, 3-D view, workspace, seed examples, the full description."""
     parts = [
@@ -222,6 +258,7 @@ def robot_body(r: dict[str, Any], rows: list[dict[str, Any]], meta: dict[str, An
         parts.append(f"<details><summary>sweep summary (JSON)</summary><pre>{escape(to_json(s, indent=2))}</pre></details>")
     if ws.get("error"):
         parts.append(f'<p class="error">Workspace sweep failed: {escape(ws["error"])}</p>')
+    parts.append(family_sections(r.get("sections", [])))
     parts.append("<h2>Seed examples</h2>")
     parts.append(examples_table(rows, with_robot=False))
     parts.append("<h2>Description</h2>")

@@ -10,7 +10,9 @@ Layout of ``output``::
 
 Workspace sweeps are run at a reduced resolution (``ReportOptions.resolution``
 points per axis, default 15) so that the whole catalog builds in well under a
-minute; the pages say so and give the command for a full sweep. A section that
+minute; the pages say so and give the command for a full sweep. Each robot page then
+gets its family's sections (:mod:`parakin.report.sections`: planned maneuvers as
+animations with their leg lengths, family figures; ``ReportOptions.sections``). A section that
 raises is shown as an error on its page (and counted in ``report.json``) rather
 than stopping the report.
 """
@@ -45,6 +47,7 @@ class ReportOptions:
     frames: int = 21
     workspace: bool = True
     static_figures: bool = False
+    sections: bool = True
 
     def __post_init__(self) -> None:
         if not 2 <= self.resolution <= 200:
@@ -140,7 +143,7 @@ def robot_section(name: str, options: ReportOptions, output: Path) -> dict[str, 
         return {"name": str(name), "slug": pages.slug(str(name)), "architecture": "?", "kind": "?", "task_space": "?", "dof": "?",
                 "description": "This robot could not be loaded.", "reference": None, "describe": {},
                 "scene": {"figure": None, "error": error, "note": "", "frames": 0},
-                "workspace": {"figure": None, "png": []}, "errors": [error],
+                "workspace": {"figure": None, "png": []}, "sections": [], "errors": [error],
                 "seconds": round(time.perf_counter() - start, 3)}
     errors: list[str] = []
     section: dict[str, Any] = {
@@ -169,6 +172,13 @@ def robot_section(name: str, options: ReportOptions, output: Path) -> dict[str, 
             section["workspace"] = {"figure": None, "png": [], "error": errors[-1]}
     else:
         section["workspace"] = {"figure": None, "png": [], "note": "Workspace sweeps were not run (--no-workspace)."}
+    if options.sections:
+        from parakin.report.sections import run_sections
+
+        section["sections"], failed = run_sections(robot, options)
+        errors += failed
+    else:
+        section["sections"] = []
     section["errors"] = errors
     section["seconds"] = round(time.perf_counter() - start, 3)
     return section
@@ -217,6 +227,7 @@ def build_site(
                 "robot": r["name"],
                 "page": f"robots/{r['slug']}.html",
                 "scene_frames": r["scene"]["frames"],
+                "sections": [s["title"] for s in r.get("sections", [])],
                 "workspace": r["workspace"].get("summary"),
                 "errors": r["errors"],
                 "seconds": r["seconds"],
