@@ -206,3 +206,15 @@ def test_one_move_min_stroke_criterion_and_json():
         o.plan_maneuver(ROBOT, Q_I, Q_F, "four-move")
     with pytest.raises(ValueError, match="criterion"):
         o.plan_maneuver(ROBOT, Q_I, Q_F, "one-move", criterion="fastest")
+
+
+def test_registered_seed_examples_agree():
+    """The sec. 8.2 and 8.6 numbers as registered seed examples (parakin.examples.orienting), the
+    entries `parakin examples` and the report show."""
+    from parakin.examples import examples
+
+    entries = [e for e in examples().values() if e.id.startswith("thesis-8.")]
+    assert len(entries) == 7
+    for entry in entries:
+        row = entry.evaluate()
+        assert row["agrees"], row
