@@ -218,3 +218,14 @@ def test_registered_seed_examples_agree():
     for entry in entries:
         row = entry.evaluate()
         assert row["agrees"], row
+
+
+def test_one_move_of_a_full_turn_quaternion_is_no_motion():
+    """q_F = -q_I is the same orientation (q_T = -1). The candidate 'delta = 2 pi about an undefined
+    axis' solves (8.28) numerically but has a non-zero rate about r_hat; the planner must pick the
+    rest maneuver instead (found by hypothesis)."""
+    q = np.array([0.0, 0.0, 1.0, 0.0])
+    s = o.one_move_parameters(q, -q)
+    assert s["converged"] and s["constraint_residual"] < 1e-9 and s["A"] < 1e-9
+    assert quat_distance(o.compose_one_move(s["omega"], s["delta"], s["A"], s["omega0"]),
+                         o.relative_rotation(q, -q)) < 1e-9

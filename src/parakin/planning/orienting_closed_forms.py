@@ -318,7 +318,10 @@ def one_move_parameters(q_start: ArrayLike, q_target: ArrayLike, r_hat: ArrayLik
     """
     qT = relative_rotation(q_start, q_target, r_hat)
     cand = one_move_candidates(qT, n_grid=n_grid)
-    A = np.where(np.isnan(cand["A"]), np.inf, cand["A"])
+    # A candidate whose rate about r_hat is not zero is not a maneuver: the degenerate
+    # "full turn" root of q_T = -1 (delta = 2 pi about an undefined axis, A = 0) is one.
+    valid = ~np.isnan(cand["A"]) & (cand["constraint_residual"] <= 1e-9 * np.maximum(1.0, cand["delta"]))
+    A = np.where(valid, cand["A"], np.inf)
     best = np.argmin(A, axis=-1)[..., None]
     out = {key: np.take_along_axis(val, best, axis=-1)[..., 0] for key, val in cand.items()}
     out["converged"] = np.isfinite(out["A"])
