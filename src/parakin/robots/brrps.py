@@ -49,7 +49,7 @@ from parakin.geometry.rotations import so3_exp
 from parakin.model import registry
 from parakin.model.poses import parse_pose
 from parakin.model.schema import JointLimits, Point3, PoseSpec, RobotFile, Stroke, StrictModel, angle_or_inf
-from parakin.robots.protocols import ForwardKinematics, InverseKinematics, RobotKind
+from parakin.robots.protocols import ForwardKinematics, InverseKinematics, RobotKind, describe_header
 from parakin.robots.sps_legs import angle_between, leg_geometry
 
 FloatArray = NDArray[np.float64]
@@ -286,14 +286,7 @@ class NBRRPS:
         """The validated description in SI units (what ``parakin show`` prints)."""
         finite = [float(v) if np.isfinite(v) else None for v in self.stroke_max]
         return {
-            "name": self.name,
-            "architecture": self.architecture,
-            "kind": self.kind.value,
-            "task_space": self.task_space.value,
-            "dof": self.dof,
-            "description": self.description,
-            "reference": self.reference,
-            "units": {"length": "m", "angle": "rad"},
+            **describe_header(self),
             "legs": self.n_legs,
             "clutches_engaged_per_mode": self.n_locked,
             "modes": self.modes(),

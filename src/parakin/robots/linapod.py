@@ -48,7 +48,7 @@ from parakin.model import registry
 from parakin.model.poses import parse_pose
 from parakin.model.schema import Point3, PoseSpec, RobotFile, StrictModel, points_array
 from parakin.robots.gough_stewart import GoughStewart, cone_axes_at
-from parakin.robots.protocols import ForwardKinematics, RobotKind
+from parakin.robots.protocols import ForwardKinematics, RobotKind, describe_header
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
@@ -460,14 +460,7 @@ class Linapod:
     def describe(self) -> dict[str, Any]:
         """The validated description in SI units (what ``parakin show`` prints)."""
         out: dict[str, Any] = {
-            "name": self.name,
-            "architecture": self.architecture,
-            "kind": self.kind.value,
-            "task_space": self.task_space.value,
-            "dof": self.dof,
-            "description": self.description,
-            "reference": self.reference,
-            "units": {"length": "m", "angle": "rad"},
+            **describe_header(self),
             "pitch": self.pitch,
             "housing_width": self.housing_width,
             "guides": {"I": self.extents[0].tolist(), "II": self.extents[1].tolist()},

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from parakin.geometry import quat_multiply, quat_to_matrix, matrix_to_quat, rot_z
 from parakin.geometry.pose import Pose, TaskSpace
-from parakin.robots.protocols import RobotKind
+from parakin.robots.protocols import RobotKind, describe_header
 
 FloatArray = NDArray[np.float64]
 
@@ -171,15 +171,8 @@ class NS2UPSRobot:
     def describe(self) -> dict[str, Any]:
         """A JSON-ready description of the geometry and limits (SI units; the ``parakin show`` payload)."""
         out: dict[str, Any] = {
-            "name": self.name,
-            "architecture": self.architecture,
-            "kind": self.kind.value,
-            "task_space": self.task_space.value,
-            "dof": self.dof,
+            **describe_header(self, self.units),
             "actuators": self.n_actuators,
-            "description": self.description,
-            "reference": self.reference,
-            "units": self.units,
             "base_points": self.base_points.tolist(),
             "platform_points": self.platform_points.tolist(),
             "r_hat": self.r_hat.tolist(),

@@ -35,7 +35,7 @@ from parakin.geometry.pose import Pose, TaskSpace
 from parakin.model import registry
 from parakin.model.errors import RobotFileError
 from parakin.model.schema import Point3, RobotFile
-from parakin.robots.protocols import RobotKind
+from parakin.robots.protocols import RobotKind, describe_header
 
 Array = NDArray[Any]
 
@@ -158,15 +158,8 @@ class NSPURobot:
     def describe(self) -> dict[str, Any]:
         """A JSON-ready description of the geometry."""
         return {
-            "name": self.name,
-            "architecture": self.architecture,
-            "kind": self.kind.value,
-            "task_space": self.task_space.value,
-            "dof": self.dof,
+            **describe_header(self, self.units),
             "actuators": self.n_actuators,
-            "description": self.description,
-            "reference": self.reference,
-            "units": self.units,
             "characteristic_length": self.characteristic_length,
             "base_points": self.base_points.tolist(),
             "roller_normals": self.roller_normals.tolist(),

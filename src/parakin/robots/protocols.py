@@ -40,6 +40,25 @@ from numpy.typing import NDArray
 from parakin.geometry.pose import Pose, TaskSpace
 
 
+SI_UNITS = {"length": "m", "angle": "rad"}
+
+
+def describe_header(robot: Any, units: Any = None) -> dict[str, Any]:
+    """The keys every ``describe()`` (the ``parakin show`` payload) starts with: ``name``,
+    ``architecture``, ``kind``, ``task_space``, ``dof``, ``description``, ``reference`` and
+    ``units`` (SI unless the robot works in other units, e.g. the thesis's ``aul``)."""
+    return {
+        "name": robot.name,
+        "architecture": robot.architecture,
+        "kind": robot.kind.value,
+        "task_space": robot.task_space.value,
+        "dof": robot.dof,
+        "description": robot.description,
+        "reference": robot.reference,
+        "units": dict(SI_UNITS) if units is None else units,
+    }
+
+
 class RobotKind(str, Enum):
     HOLONOMIC = "holonomic"
     SWITCHED = "switched"

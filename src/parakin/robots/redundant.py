@@ -45,7 +45,7 @@ from parakin.model import registry
 from parakin.model.errors import InputError
 from parakin.model.poses import parse_pose
 from parakin.model.schema import PoseSpec, RobotFile
-from parakin.robots.protocols import ForwardKinematics, InverseKinematics, RobotKind, rotational_mask
+from parakin.robots.protocols import ForwardKinematics, InverseKinematics, RobotKind, describe_header, rotational_mask
 
 __all__ = [
     "ACTUATORS",
@@ -824,14 +824,7 @@ class RedundantRobot:
     def describe(self) -> dict[str, Any]:
         """What ``parakin show`` prints (SI units)."""
         return {
-            "name": self.name,
-            "architecture": self.architecture,
-            "kind": self.kind.value,
-            "task_space": self.task_space.value,
-            "dof": self.dof,
-            "description": self.description,
-            "reference": self.reference,
-            "units": {"length": "m", "angle": "rad"},
+            **describe_header(self),
             "points": {k: v.tolist() for k, v in self.home_points.items()},
             "actuators": [list(p) for p in ACTUATORS[self.architecture]],
             "platform_point_names": list(PLATFORM_POINTS[self.architecture]),

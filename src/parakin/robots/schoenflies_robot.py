@@ -44,7 +44,7 @@ from parakin.robots import delta as D
 from parakin.robots import schoenflies as S
 from parakin.robots import schoenflies_fk as F
 from parakin.robots import schoenflies_singularity as G
-from parakin.robots.protocols import ForwardKinematics, InverseKinematics, RobotKind, rotational_mask
+from parakin.robots.protocols import ForwardKinematics, InverseKinematics, RobotKind, describe_header, rotational_mask
 from parakin.robots.schoenflies_files import (
     DeltaFile,
     FourRodFile,
@@ -193,10 +193,7 @@ class _RodChains:
 
     def _common_json(self) -> dict[str, Any]:
         return {
-            "name": self.name, "architecture": self.architecture, "kind": self.kind.value,
-            "task_space": self.task_space.value, "dof": self.dof, "n_joints": self.n_joints,
-            "description": self.description, "reference": self.reference,
-            "units": {"length": "m", "angle": "rad"},
+            **describe_header(self), "n_joints": self.n_joints,
             "joint_limits": {"rod_cone": _limit_or_none(self.rod_cone, np.pi),
                              "parallelogram_min_angle": _limit_or_none(self.parallelogram_min_angle, 0.0)},
             "characteristic_length": float(self.characteristic_length),

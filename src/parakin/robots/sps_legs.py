@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from parakin.geometry.lines import segment_segment_distance
 from parakin.geometry.pose import Pose
-from parakin.robots.protocols import InverseKinematics, RobotKind
+from parakin.robots.protocols import InverseKinematics, RobotKind, describe_header
 
 FloatArray = NDArray[np.float64]
 
@@ -167,14 +167,7 @@ class SPSLegRobot:
     def describe(self) -> dict[str, Any]:
         """The validated description in SI units (what ``parakin show`` prints)."""
         return {
-            "name": self.name,
-            "architecture": self.architecture,
-            "kind": self.kind.value,
-            "task_space": self.task_space.value,  # type: ignore[attr-defined]
-            "dof": self.dof,
-            "description": self.description,
-            "reference": self.reference,
-            "units": {"length": "m", "angle": "rad"},
+            **describe_header(self),
             "base_points": self.base_points.tolist(),
             "platform_points": self.platform_points.tolist(),
             "stroke": {"min": _finite_or_none(self.stroke_min), "max": _finite_or_none(self.stroke_max)},
