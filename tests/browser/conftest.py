@@ -32,50 +32,20 @@ def out_dir() -> Path:
     return OUT
 
 
-def _variant(robot) -> tuple:
-    """What decides how a robot's page is drawn: kind, task space, workspace sweep, scene geometry."""
-    from parakin.analysis.workspace import custom_workspace
-    from parakin.robots.protocols import RobotKind
-
-    target = robot.mode(robot.modes()[0]) if robot.kind is RobotKind.SWITCHED else robot
-    geometry = "describe"
-    if target.kind is RobotKind.HOLONOMIC:
-        details = target.inverse_kinematics(target.home).details
-        geometry = next((k for k in ("platform_points_world", "actuator_points") if k in details), "describe")
-    return (robot.kind.value, robot.task_space.value, custom_workspace(robot.architecture) is not None, geometry)
-
-
-def representatives() -> list[str]:
-    """One catalog robot per page variant (:func:`_variant`): the hexapod, else one with seed examples.
-
-    A page with WebGL figures costs seconds of software rendering, so the browser opens one
-    page of each kind; the builder tests (tests/report) cover every robot.
-    """
-    from parakin.model import catalog
-    from parakin.robots import load_robot
-
-    from parakin.examples import examples
-
-    with_examples = sorted({e.robot for e in examples().values() if e.robot in catalog.names()})
-    chosen: dict[tuple, str] = {}
-    for name in ["hexapod"] + with_examples + catalog.names():  # prefer robots whose pages have examples
-        try:
-            variant = _variant(load_robot(name))
-        except Exception:  # a file whose family is not registered: its error page is one more variant
-            variant = ("unloadable",)
-        chosen.setdefault(variant, name)
-    return sorted(chosen.values())
-
-
 @pytest.fixture(scope="session")
 def site() -> Path:
-    """The report of :func:`representatives` at a low resolution, built once into out/browser-report/."""
+    """The report of the whole catalog at a low resolution, built once into out/browser-report/.
+
+    Every page is opened (issue #10: "every page loads from file://"); the low resolution only
+    thins the sweeps, the page structure is the one `make run` writes.
+    """
+    from parakin.model import catalog
     from parakin.report import ReportOptions, build_site
 
     target = OUT / "browser-report"
     if target.exists():
         shutil.rmtree(target)
-    build_site(representatives(), target, ReportOptions(resolution=7, frames=9), command="tests/browser")
+    build_site(catalog.names(), target, ReportOptions(resolution=7, frames=9), command="tests/browser")
     return target
 
 

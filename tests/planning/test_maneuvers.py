@@ -6,6 +6,7 @@ import pytest
 import parakin.robots.brrps  # noqa: F401  (registration)
 from parakin.geometry.euler import rpy_to_matrix
 from parakin.geometry.pose import Pose
+from parakin.geometry.rotations import so3_log
 from parakin.planning import maneuvers as M
 from parakin.robots import load_robot
 
@@ -75,3 +76,33 @@ def test_rejection_out_of_stroke(robot):
     assert not m.found
     assert (m.batch.flags[:, 2] | m.batch.flags[:, 0] | m.batch.flags[:, 1]).all()
     assert M.maneuver_to_json(m)["status"] == "no valid maneuver"
+
+
+def test_turn_of_a_level_platform_needs_the_tilted_restarts(robot):
+    """Turning a level platform about z (the prototype's normal maneuver, sec. 3.5): at roll =
+    pitch = 0 the plane-condition Jacobian has rank 3 (vertical planes, horizontal levers), so
+    Newton from the start alone cannot reach a via pose; the tilted restarts of via_pose can, and
+    the re-simulated program reaches the turned pose with two clutches engaged in every motion."""
+    start = Pose(np.array([0.0, 0.0, 0.42]), np.eye(3))
+    final = Pose(start.position, rpy_to_matrix([0.0, 0.0, 0.05]))
+    first, second = (0, 1), (2, 3)
+    ang1 = robot.configuration(start).angles[list(first)]
+    ang2 = robot.configuration(final).angles[list(second)]
+    legs = first + second
+    angles = np.concatenate([ang1, ang2])
+    lever = robot.legs(start)[2][list(legs)]
+    w = M.axis_direction(angles)
+    jac = np.concatenate([w, np.cross(lever, w)], axis=-1)
+    assert np.linalg.matrix_rank(jac, tol=1e-12) == 3
+    _, _, err = M._via_newton(robot, start.position.copy(), start.rotation.copy(), legs, angles, 1e-11, 30)
+    assert err > 1e-6  # stuck: no first-order descent direction
+    via, ok, err = M.via_pose(robot, start, first, ang1, second, ang2)
+    assert ok and err < 1e-11 * robot.characteristic_length
+    tilt = np.linalg.norm(so3_log(via.rotation)[:2])
+    assert tilt > 1e-4  # the via pose is tilted
+    m = M.best_via_pose(robot, start, final)
+    assert m.found
+    reached = M.simulate_program(robot, start, m.program(), steps=40)
+    assert np.abs(reached.position[-1] - final.position).max() < 1e-6 * robot.characteristic_length
+    assert np.abs(reached.rotation[-1] - final.rotation).max() < 1e-6
+    assert all(len(motion["locked"]) == 2 for motion in m.program())

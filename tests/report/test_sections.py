@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from parakin.geometry.pose import Pose
 from parakin.report import ReportOptions, build_site
 from parakin.report import sections as S
 from parakin.robots import load_robot
@@ -16,10 +17,13 @@ from parakin.robots import load_robot
 FAST = ReportOptions(resolution=4, frames=3, workspace=False)
 
 
-def _one(name):
+def _one(name, title=None):
+    """The robot's one family section (or the one whose title starts with ``title``)."""
     out, errors = S.run_sections(load_robot(name), FAST)
     assert not errors, errors
-    assert len(out) == 1
+    if title is not None:
+        out = [s for s in out if s["title"].startswith(title)]
+    assert len(out) == 1, [s["title"] for s in out]
     return out[0]
 
 
@@ -135,9 +139,66 @@ def test_linapod_fig_2_3_sequence():
     assert "singular states: none" in s["note"]
 
 
+@pytest.mark.parametrize("name", ["4brrps", "5brrps"])
+def test_brrps_maneuver_turns_the_level_platform(name):
+    """Seed 000 sec. 3.3/3.5: a turn about z at the centre of the sampling region by a maneuver
+    through a via pose; the animation's platform turns, the clutches switch once, the table has
+    one row per locking sequence, and the re-simulated program reaches the goal."""
+    from parakin.report.sections_brrps import YAW
+
+    robot = load_robot(name)
+    s = _one(name)
+    assert len(s["table"]["rows"]) == len(robot.locking_sequences())
+    assert sum(r[2].startswith("yes") for r in s["table"]["rows"]) >= 1
+    assert "every motion tracked" in s["note"]
+    error = float(s["note"].split("final error ")[1].split(" m")[0])
+    assert error < 1e-6 * robot.characteristic_length
+    frames = _fig(s, "maneuver-")["figure"]["frames"]
+    assert len(frames) > 10
+    def platform(frame):
+        trace = next(t for t in frame["data"] if t.get("name") == "platform joints")
+        return np.c_[trace["x"], trace["y"], trace["z"]]
+    first, last = platform(frames[0]), platform(frames[-1])
+    turn = np.arctan2(*(last - last.mean(0))[0, 1::-1]) - np.arctan2(*(first - first.mean(0))[0, 1::-1])
+    assert np.isclose(turn, YAW, atol=1e-6)
+    legs = _fig(s, "legs-")["figure"]["data"]
+    assert len([t for t in legs if t["name"].startswith("l")]) == robot.n_legs
+
+
+def test_h4_assembly_modes_and_conditioning_map():
+    """Seed 002 sec. 3.2.2: eq. (33)'s joints have 8 assembly modes, 2 real (one per slider
+    position), one of them the pose the seed started from; sec. 3.6: the map's value at a grid
+    point equals the condition number of a finite-difference inverse Jacobian."""
+    from parakin.report.sections_schoenflies import GRID
+
+    robot = load_robot("h4-example")
+    modes, cond = S.sections_for("h4")[0](robot, None)
+    kinds = [r[1] for r in modes["table"]["rows"]]
+    assert len(kinds) == 8 and kinds.count("real") == 2
+    frames = _fig(modes, "modes-")["figure"]["frames"]
+    assert len(frames) == 2
+    seed_pose = np.array([5.0, -5.0, -30.0, np.pi / 6])
+    real = np.array([[float(v) for v in r[2:6]] for r in modes["table"]["rows"] if r[1] == "real"])
+    assert np.min(np.abs(real - seed_pose).max(axis=1)) < 5e-3
+    heat = _fig(cond, "condition-")["figure"]["data"][0]
+    i, j = GRID // 2, GRID // 3
+    x, y = heat["x"][j] * 1e-3, heat["y"][i] * 1e-3
+    ws = robot.geometry.workspace
+    pose = np.array([x, y, 0.5 * (ws["z"][0] + ws["z"][1]), 0.0])
+    h = 1e-7
+    columns = []
+    for k in range(4):
+        e = np.zeros(4)
+        e[k] = h
+        columns.append((robot.inverse_kinematics(Pose.schoenflies((pose + e)[:3], (pose + e)[3])).joints
+                        - robot.inverse_kinematics(Pose.schoenflies((pose - e)[:3], (pose - e)[3])).joints) / (2 * h))
+    jinv = np.stack(columns, axis=-1) / np.array([1, 1, 1, robot.characteristic_length])
+    assert np.isclose(10 ** heat["z"][i][j], np.linalg.cond(jinv), rtol=1e-5)
+
+
 def test_par4_adept_cycle():
     """Seed 001 sec. V: the cycle at (3.8 m/s, 130 m/s^2); the paper measured 0.28 s; torques drawn."""
-    s = _one("par4")
+    s = _one("par4", "Adept cycle")
     rows = dict(s["table"]["rows"])
     assert 0.2 < float(rows["cycle time (s)"]) < 0.4 and rows["paper: measured_cycle_time"] == "0.28"
     torque = _fig(s, "torques-")["figure"]["data"]

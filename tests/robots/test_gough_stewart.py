@@ -103,8 +103,14 @@ def test_batched_fk_recovers_poses_and_single_path_agrees():
     fk = robot.forward_kinematics(joints)
     assert fk.converged.all()
     assert np.abs(fk.pose.position - pos).max() < 1e-9
-    single = robot.forward_kinematics(joints[7])
-    assert single.converged and np.allclose(single.pose.position, pos[7], atol=1e-9)
+    # The single-pose path (scalar Newton + LAPACK dgesv) is a separate implementation of the
+    # same iteration: it must land on the batched solution, pose for pose.
+    for k in range(0, 200, 10):
+        single = robot.forward_kinematics(joints[k])
+        assert single.converged and single.residual < 1e-12 * robot.characteristic_length
+        assert np.allclose(single.pose.position, fk.pose.position[k], atol=1e-11)
+        assert np.allclose(single.pose.rotation, fk.pose.rotation[k], atol=1e-11)
+        assert np.allclose(single.pose.rotation @ single.pose.rotation.T, np.eye(3), atol=1e-12)
 
 
 def test_fk_that_cannot_converge_says_so():

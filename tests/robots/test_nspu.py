@@ -17,10 +17,14 @@ def random_poses(n, seed=0):
 
 
 def test_example_design_matches_printed_table():
-    """Seed 000 sec. 5.3 table: the exact geometry rounds to the printed a_i, r_i, b_i^e, w4_i^e.
+    """Seed 000 sec. 5.3 table against the exact geometry of the text (radii 39.7 and 11.76).
 
-    The table is rounded to ~4 digits (its unit vectors have norm 0.9995 and
-    a_1, a_2 differ in the last digit, 19.84 vs 19.85), hence the tolerances.
+    Not a rounding: the unit vectors are truncated to three decimals (0.353 for
+    sqrt2/4 = 0.35355, norm 0.9995), a_1x is printed 19.84 where 39.7 cos 60 deg =
+    19.85 (as printed for a_2x), and the printed b_1, b_2 lie 11.766 / 11.767 from P,
+    not 11.76; hence the tolerances here. Each row is checked digit by digit, with
+    its discrepancy, by the registry entries of parakin.examples.nspu
+    (tests/examples/test_nspu_examples.py).
     """
     a = [[19.84, -34.38, 0.0], [19.85, 34.38, 0.0], [-39.70, 0.0, 0.0]]
     r = [[0.353, -0.612, 0.707], [0.353, 0.612, 0.707], [-0.707, 0.0, 0.707]]

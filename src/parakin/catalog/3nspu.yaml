@@ -2,8 +2,10 @@
 # centres A_i and platform U-joint centres B_i at the vertices of equilateral triangles of
 # circumradius 39.7 and 11.76 (A_3, B_3 on the negative x axis); the roller normals r_i and
 # the platform U axes w4_i point radially outward at 45 degrees above the triangle plane.
-# The thesis table prints this geometry rounded to 4 digits (unit vectors of norm 0.9995);
-# here the exact values are given (sqrt(2)/4 = 0.35355339..., sqrt(6)/4 = 0.61237243...).
+# The thesis table truncates the unit vectors to three decimals (norm 0.9995) and has two
+# slips (a_1x printed 19.84 for 19.85; b_1, b_2 printed 11.766 from P, not 11.76: see
+# parakin.examples.nspu); here the exact values of the text are given
+# (sqrt(2)/4 = 0.35355339..., sqrt(6)/4 = 0.61237243...).
 # Lengths in the thesis's arbitrary units.
 name: 3nspu
 architecture: 3-nspu

@@ -13,6 +13,12 @@ written by :meth:`parakin.planning.roadmap.Roadmap.save`) or, without it, one
 built for the call with ``options["samples"]`` (default 12) samples and
 ``options["seed"]`` (default 0). Without ``--method``: the direct maneuver
 first, the roadmap when it fails.
+
+Outputs: ``--plot`` a figure of the re-simulated program (PNG, PDF or SVG),
+``--animate`` a plotly HTML page of it (:func:`parakin.viz.brrps_animation.animate_execution_html`:
+base, legs and platform with the engaged clutches highlighted, leg lengths,
+play/pause and a slider); both are written whenever a program was found, and
+named in ``"files"`` (``"plot"``, ``"animation"``).
 """
 
 from __future__ import annotations
@@ -30,10 +36,11 @@ from parakin.planning.roadmap import (
     TABLE_3_2, Leg, Roadmap, build_roadmap, executor_for_workers, execute_steps, pose_errors, program, query, rates,
 )
 
-__all__ = ["plan_nbrrps", "roadmap_payload", "METHODS", "PLOT_SUFFIXES"]
+__all__ = ["plan_nbrrps", "roadmap_payload", "METHODS", "PLOT_SUFFIXES", "ANIMATION_SUFFIXES"]
 
 METHODS = ("maneuver", "roadmap")
 PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+ANIMATION_SUFFIXES = (".html", ".htm")
 _OPTIONS = ("roadmap", "samples", "seed")
 _DEFAULT_SAMPLES = 12
 _MAX_SAMPLES = 2000
@@ -48,8 +55,9 @@ def _options(request: PlanRequest) -> tuple[str | None, Path | None, int, int]:
                          "--roadmap FILE, --samples N, --seed S)")
     if request.method not in (None, *METHODS):
         raise InputError(f"--method {request.method!r}: the nbRRPS planner methods are {', '.join(METHODS)}")
-    if request.animate is not None:
-        raise InputError("--animate: the nbRRPS planner has no animation yet; use --plot")
+    if request.animate is not None and request.animate.suffix.lower() not in ANIMATION_SUFFIXES:
+        raise InputError(f"--animate {request.animate}: an animation is an HTML page "
+                         f"(extension {' or '.join(ANIMATION_SUFFIXES)})")
     if request.plot is not None and request.plot.suffix.lower() not in PLOT_SUFFIXES:
         raise InputError(f"--plot {request.plot}: the extension must be one of {', '.join(PLOT_SUFFIXES)}")
     roadmap = request.options.get("roadmap")
@@ -92,7 +100,8 @@ def plan_nbrrps(robot: Any, request: PlanRequest) -> PlanOutcome:
         ``position_error`` (m), ``orientation_error`` (rad), ``verified``,
         ``direct`` (the direct maneuver's status and rejection reasons per
         candidate) and, with the roadmap, ``roadmap`` (``source``, ``statistics``,
-        ``path_nodes``, ``query_connections``); ``files`` with ``--plot``.
+        ``path_nodes``, ``query_connections``); ``files`` with ``--plot`` / ``--animate``
+        (``plot``, ``animation``: the paths written, when a program was found).
     """
     method, roadmap_file, samples, seed = _options(request)
     start = parse_pose(request.start, TaskSpace.SE3, "from")
@@ -149,12 +158,20 @@ def plan_nbrrps(robot: Any, request: PlanRequest) -> PlanOutcome:
         if not ok:
             status = (f"not verified: the re-simulated program ends {pos_err:.3g} m / {ori_err:.3g} rad from the goal"
                       + ("" if run.ok else " (tracking failed or jumped branch)"))
+        title = f"{robot.name}: {len(legs)} maneuver(s), {payload['method']}"
+        files: dict[str, str] = {}
         if request.plot is not None:
             from parakin.viz.brrps_figures import plot_execution
 
             with atomic_path(request.plot) as tmp:
-                plot_execution(robot, run, tmp, title=f"{robot.name}: {len(legs)} maneuver(s), {payload['method']}")
-            payload["files"] = {"plot": str(request.plot)}
+                plot_execution(robot, run, tmp, title=title)
+            files["plot"] = str(request.plot)
+        if request.animate is not None:
+            from parakin.viz.brrps_animation import animate_execution_html
+
+            files["animation"] = str(animate_execution_html(robot, run, request.animate, title=title))
+        if files:
+            payload["files"] = files
     else:
         payload.update({"leg_lengths": [], "reached": None, "position_error": None, "orientation_error": None})
     payload["verified"] = bool(ok)

@@ -12,13 +12,19 @@ planner is the Euler scheme (6.17) of the endogenous configuration space
 method: ``Lambda <- Lambda - gamma J^# e`` with the error
 ``e = (p_T - p_d, r_T)``, ``[r_T]x = log(R_T R_d^T)`` (6.8), and the Jacobian
 ``J = int_0^T Phi(T, t) B(t) P(t) dt`` (6.12)-(6.16). ``J`` is the derivative
-of the end point ``(w_T, s_T)`` (6.10) with respect to ``Lambda``; here it is
-obtained by integrating the system once per coefficient with a complex
-perturbation of that coefficient (the complex-step method), which integrates
-the variational equation (6.11) with the same RK4 scheme as the nominal
-trajectory, so ``J`` is the exact Jacobian of the discretised end-point map.
-The same complex trajectories give the derivatives of a singularity measure
-along the path, which the singularity-avoiding variant uses.
+of the end point ``(w_T, s_T)`` (6.10) with respect to ``Lambda``; here the
+variational equation (6.11) is discretised by the same RK4 step as the nominal
+trajectory (:func:`_state_variation`): its matrices ``A = df/dy`` and ``B =
+df/dv`` are taken (by the complex-step method, or central differences for
+fields that are not complex-analytic) at every stored RK4 stage state in one
+batched call, the one-step fundamental matrices ``Phi_k`` of (6.12) are formed
+for all steps at once, and only their product is sequential. ``J`` is thus the
+exact Jacobian of the discretised end-point map (as a complex step through the
+whole integration would give it, at the cost of one real trajectory). The
+same state variation gives, by the chain rule, the derivatives of a
+singularity measure along the path, which the singularity-avoiding variant
+uses. In the damped scheme the trial steps ``gamma, gamma/4, gamma/16`` are
+integrated as one batch, so a rejected step costs no extra pass.
 """
 
 from __future__ import annotations
@@ -51,14 +57,45 @@ __all__ = [
 
 
 # ---------------------------------------------------------------- quaternions
-def _qmul(a: Array, b: Array) -> Array:
-    """Hamilton product (complex-analytic)."""
-    aw, ax, ay, az = np.moveaxis(a, -1, 0)
-    bw, bx, by, bz = np.moveaxis(b, -1, 0)
-    return np.stack([aw * bw - ax * bx - ay * by - az * bz,
+# The quaternion maps are bilinear (quadratic) in their arguments, so each is one product of the
+# outer product of the arguments with a constant matrix: a handful of numpy calls per evaluation,
+# which matters because the planner calls them thousands of times on tiny batches.
+def _bilinear_table(fn: Callable[[Array, Array], Array], na: int, nb: int) -> Array:
+    """``C`` with ``fn(a, b) = (a outer b).reshape(na * nb) @ C`` for a bilinear ``fn``."""
+    ea, eb = np.eye(na), np.eye(nb)
+    return np.stack([fn(ea[i], eb[j]) for i in range(na) for j in range(nb)])
+
+
+def _qmul_reference(a: Array, b: Array) -> Array:
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array([aw * bw - ax * bx - ay * by - az * bz,
                      aw * bx + ax * bw + ay * bz - az * by,
                      aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw], axis=-1)
+                     aw * bz + ax * by - ay * bx + az * bw])
+
+
+_QMUL = _bilinear_table(_qmul_reference, 4, 4)
+#: ``1/2 (0, omega) q`` as a bilinear map of ``(omega, q)``.
+_QDOT = _bilinear_table(lambda w, q: 0.5 * _qmul_reference(np.r_[0.0, w], q), 3, 4)
+#: ``R(q) - I`` of a unit quaternion as a quadratic form of ``q`` (same formula as before, so that
+#: RK4 stage states, which are unit only to O(dt^2), map to the same matrices).
+_Q2M = _bilinear_table(lambda a, b: np.array([
+    [-(a[2] * b[2] + a[3] * b[3]), a[1] * b[2] - a[0] * b[3], a[1] * b[3] + a[0] * b[2]],
+    [a[1] * b[2] + a[0] * b[3], -(a[1] * b[1] + a[3] * b[3]), a[2] * b[3] - a[0] * b[1]],
+    [a[1] * b[3] - a[0] * b[2], a[2] * b[3] + a[0] * b[1], -(a[1] * b[1] + a[2] * b[2])]]).ravel() * 2.0,
+    4, 4)
+
+
+def _outer(a: Array, b: Array) -> Array:
+    """``a_i b_j`` flattened over ``(i, j)`` (leading axes broadcast)."""
+    o = a[..., :, None] * b[..., None, :]
+    return o.reshape(o.shape[:-2] + (-1,))
+
+
+def _qmul(a: Array, b: Array) -> Array:
+    """Hamilton product (complex-analytic)."""
+    return _outer(a, b) @ _QMUL
 
 
 def _qconj(q: Array) -> Array:
@@ -67,17 +104,14 @@ def _qconj(q: Array) -> Array:
 
 def _q2m(q: Array) -> Array:
     """Rotation matrix of a unit quaternion (complex-analytic)."""
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-    ], -2)
+    R = _outer(q, q) @ _Q2M
+    R[..., ::4] += 1.0
+    return R.reshape(q.shape[:-1] + (3, 3))
 
 
 def _qdot(q: Array, omega: Array) -> Array:
     """``q_dot = 1/2 (0, omega) q`` for the fixed-frame angular velocity ``omega``."""
-    return 0.5 * _qmul(np.concatenate([np.zeros_like(omega[..., :1]), omega], -1), q)
+    return _outer(omega, q) @ _QDOT
 
 
 def _normalize(q: Array) -> Array:
@@ -151,10 +185,10 @@ class DriftlessSystem:
         """Time derivative of the state ``(p, q)`` (SE3) or ``q`` (SO3) under control ``v`` (..., m)."""
         if self.space == "SE3":
             F = self.twist_fields(y[..., :3], y[..., 3:])
-            tw = np.einsum("...ij,...j->...i", F, v)
+            tw = (F @ v[..., None])[..., 0]
             return np.concatenate([tw[..., :3], _qdot(y[..., 3:], tw[..., 3:])], -1)
         F = self.twist_fields(y)
-        return _qdot(y, np.einsum("...ij,...j->...i", F, v))
+        return _qdot(y, (F @ v[..., None])[..., 0])
 
 
 def system_from_quaternion_fields(fields: Callable[[Array], Array], n_controls: int,
@@ -185,13 +219,44 @@ def _initial_state(system: DriftlessSystem, pose: Any) -> Array:
     return matrix_to_quat(np.asarray(pose, float))
 
 
-def simulate(system: DriftlessSystem, controls: FourierControls, coefficients: ArrayLike, y0: ArrayLike,
-             steps: int = 200) -> tuple[Array, Array]:
-    """Integrate the system with RK4 under ``v(t) = P(t) Lambda`` (batched over coefficient rows).
+@dataclass(frozen=True)
+class _Stages:
+    """What the RK4 pass of :func:`_rk4` keeps for the discrete variational equation: the stage
+    states ``y, y + dt/2 k1, y + dt/2 k2, y + dt k3`` (..., steps, 4, n), their controls
+    (..., steps, 4, m) and the quaternion norms before each re-normalisation (..., steps, 1)."""
 
-    Returns the times (steps + 1,) and the states (..., steps + 1, 7 or 4);
-    the quaternion is re-normalised after each step.
-    """
+    y: Array
+    v: Array
+    norms: Array
+
+
+def _guarded_rate(system: DriftlessSystem) -> Callable[[Array, Array], Array]:
+    """:meth:`DriftlessSystem.state_rate`, except that a batch row whose fields hit an exactly singular
+    matrix (a diverged path: ``numpy.linalg.LinAlgError``) gets a NaN rate instead of failing the
+    whole batch; a single path raises as before."""
+    def rate(y: Array, v: Array) -> Array:
+        try:
+            return system.state_rate(y, v)
+        except np.linalg.LinAlgError:
+            if y.ndim < 2:
+                raise
+            shape = np.broadcast_shapes(y.shape[:-1], v.shape[:-1])
+            yf = np.broadcast_to(y, shape + y.shape[-1:]).reshape(-1, y.shape[-1])
+            vf = np.broadcast_to(v, shape + v.shape[-1:]).reshape(-1, v.shape[-1])
+            out = np.full(yf.shape, np.nan, dtype=np.result_type(yf, vf))
+            for i in range(yf.shape[0]):
+                try:
+                    out[i] = system.state_rate(yf[i], vf[i])
+                except np.linalg.LinAlgError:
+                    pass
+            return out.reshape(shape + y.shape[-1:])
+
+    return rate
+
+
+def _rk4(system: DriftlessSystem, controls: FourierControls, coefficients: ArrayLike, y0: ArrayLike, steps: int,
+         keep_stages: bool = False) -> tuple[Array, Array, _Stages | None]:
+    """Fixed-step RK4 under ``v(t) = P(t) Lambda`` (batched over coefficient rows), quaternion re-normalised."""
     lam = np.asarray(coefficients)
     T = controls.horizon
     dt = T / steps
@@ -200,16 +265,115 @@ def simulate(system: DriftlessSystem, controls: FourierControls, coefficients: A
     full = controls.controls(lam, t)
     y = np.broadcast_to(np.asarray(y0), lam.shape[:-1] + (np.shape(y0)[-1],)).astype(lam.dtype)
     out = [y]
-    rot = slice(3, 7) if system.space == "SE3" else slice(0, 4)
+    r0 = 3 if system.space == "SE3" else 0
+    stage_y: list[Array] = []
+    norms: list[Array] = []
+    rate = _guarded_rate(system)
     for k in range(steps):
-        k1 = system.state_rate(y, full[..., k, :])
-        k2 = system.state_rate(y + 0.5 * dt * k1, half[..., k, :])
-        k3 = system.state_rate(y + 0.5 * dt * k2, half[..., k, :])
-        k4 = system.state_rate(y + dt * k3, full[..., k + 1, :])
+        vk, vh, v1 = full[..., k, :], half[..., k, :], full[..., k + 1, :]
+        k1 = rate(y, vk)
+        y2 = y + 0.5 * dt * k1
+        k2 = rate(y2, vh)
+        y3 = y + 0.5 * dt * k2
+        k3 = rate(y3, vh)
+        y4 = y + dt * k3
+        k4 = rate(y4, v1)
+        if keep_stages:
+            stage_y += [y, y2, y3, y4]
         y = y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        y = np.concatenate([y[..., : rot.start], _normalize(y[..., rot])], -1)
+        q = y[..., r0:r0 + 4]
+        nq = np.sqrt(np.sum(q * q, axis=-1, keepdims=True))
+        y = np.concatenate([y[..., :r0], q / nq], -1) if r0 else q / nq
+        if keep_stages:
+            norms.append(nq)
         out.append(y)
-    return t, np.stack(out, axis=-2)
+    states = np.stack(out, axis=-2)
+    if not keep_stages:
+        return t, states, None
+    v_st = np.stack([full[..., :-1, :], half, half, full[..., 1:, :]], axis=-2)
+    ys = np.stack(stage_y, axis=-2)
+    ys = ys.reshape(ys.shape[:-2] + (steps, 4, ys.shape[-1]))
+    return t, states, _Stages(ys, v_st, np.stack(norms, axis=-2))
+
+
+def simulate(system: DriftlessSystem, controls: FourierControls, coefficients: ArrayLike, y0: ArrayLike,
+             steps: int = 200) -> tuple[Array, Array]:
+    """Integrate the system with RK4 under ``v(t) = P(t) Lambda`` (batched over coefficient rows).
+
+    Returns the times (steps + 1,) and the states (..., steps + 1, 7 or 4);
+    the quaternion is re-normalised after each step.
+    """
+    t, states, _ = _rk4(system, controls, coefficients, y0, steps)
+    return t, states
+
+
+def _rate_derivatives(system: DriftlessSystem, y: Array, v: Array, method: str) -> tuple[Array, Array]:
+    """``A = df/dy`` (..., n, n) and ``B = df/dv`` (..., n, m) of ``f(y, v)`` = :meth:`DriftlessSystem.state_rate`.
+
+    All points are one batch (one call of the fields). ``f`` is linear in ``v``, so ``B``'s columns are
+    ``f(y, e_j)`` (a complex step along ``v`` gives them exactly); ``A`` is taken by the complex step
+    (exact to rounding) or by central differences with the step ``1e-6 (1 + |y_j|)``.
+    """
+    n, m = y.shape[-1], v.shape[-1]
+    if method == "complex":
+        h = 1e-30
+        Y = np.repeat(y[..., None, :].astype(complex), n + m, axis=-2)
+        V = np.repeat(v[..., None, :].astype(complex), n + m, axis=-2)
+        Y[..., :n, :] += 1j * h * np.eye(n)
+        V[..., n:, :] += 1j * h * np.eye(m)
+        D = np.imag(system.state_rate(Y, V)) / h
+        return np.swapaxes(D[..., :n, :], -1, -2), np.swapaxes(D[..., n:, :], -1, -2)
+    eps = 1e-6 * (1.0 + np.abs(y))
+    Y = np.repeat(y[..., None, :], 2 * n + m, axis=-2)
+    V = np.repeat(v[..., None, :], 2 * n + m, axis=-2)
+    Y[..., :n, :] += eps[..., None, :] * np.eye(n)
+    Y[..., n:2 * n, :] -= eps[..., None, :] * np.eye(n)
+    V[..., 2 * n:, :] = np.eye(m)
+    f = system.state_rate(Y, V)
+    A = (f[..., :n, :] - f[..., n:2 * n, :]) / (2.0 * eps[..., :, None])
+    return np.swapaxes(A, -1, -2), np.swapaxes(f[..., 2 * n:, :], -1, -2)
+
+
+def _state_variation(system: DriftlessSystem, controls: FourierControls, t: Array, states: Array,
+                     stages: _Stages, method: str) -> Array:
+    """``dy_k / dLambda`` at every sample, (steps + 1, n, n_coefficients): the discrete form of (6.11)-(6.12).
+
+    The variational equation (6.11) ``d(dy)/dt = A(t) dy + B(t) P(t)`` is discretised by the same RK4
+    step (and the same re-normalisation) as the trajectory, with ``A``, ``B`` taken at the stored
+    stage states (:func:`_rate_derivatives`, one batched call for all steps and stages). Each step is
+    then ``dy_{k+1} = Phi_k dy_k + Gamma_k``: ``Phi_k`` is the one-step fundamental matrix of (6.12)
+    and ``Gamma_k`` the step's ``int Phi B P dt``, both computed for all steps at once, so only the
+    product with ``dy`` is sequential. The result is the exact derivative of the discretised end-point
+    map (the derivative of the RK4 recursion), equal to a complex step through the whole integration.
+    """
+    steps = t.size - 1
+    dt = t[1] - t[0]
+    n = states.shape[-1]
+    A, B = _rate_derivatives(system, stages.y, stages.v, method)  # (steps, 4, n, n), (steps, 4, n, m)
+    ts = t[:-1, None] + dt * np.array([0.0, 0.5, 0.5, 1.0])
+    basis = controls.scalar_basis(ts)  # (steps, 4, 2h + 1)
+    BP = (B[..., :, :, None] * basis[..., None, None, :]).reshape(B.shape[:-1] + (-1,))
+    eye = np.eye(n)
+    E, G = A[:, 0], BP[:, 0]
+    Es, Gs = E, G
+    for s, c in ((1, 0.5), (2, 0.5), (3, 1.0)):
+        E = A[:, s] @ (eye + c * dt * E)
+        G = A[:, s] @ (c * dt * G) + BP[:, s]
+        w = 1.0 if s == 3 else 2.0
+        Es, Gs = Es + w * E, Gs + w * G
+    Phi = eye + dt / 6.0 * Es
+    Gam = dt / 6.0 * Gs
+    # d(q / |q|) = (I - qn qn^T) dq / |q| with qn the re-normalised quaternion.
+    r0 = 3 if system.space == "SE3" else 0
+    qn = states[1:, r0:r0 + 4]
+    N = np.broadcast_to(eye, (steps, n, n)).copy()
+    N[:, r0:r0 + 4, r0:r0 + 4] = (np.eye(4) - qn[:, :, None] * qn[:, None, :]) / stages.norms[:, :, None]
+    Phi = N @ Phi
+    Gam = N @ Gam
+    dY = np.zeros((steps + 1, n, Gam.shape[-1]))
+    for k in range(steps):
+        dY[k + 1] = Phi[k] @ dY[k] + Gam[k]
+    return dY
 
 
 # -------------------------------------------------------------------- planner
@@ -268,13 +432,6 @@ def _sign_crossings(t: Array, m: Array) -> list[float]:
     return [float(t[i] - m[i] * (t[i + 1] - t[i]) / (m[i + 1] - m[i])) for i in idx]
 
 
-def _perturbed(lam: Array, h: float, method: str) -> Array:
-    eye = np.eye(lam.size)
-    if method == "complex":
-        return lam + 1j * h * eye
-    return np.concatenate([lam[None], lam + h * eye, lam - h * eye])
-
-
 def plan_endogenous(system: DriftlessSystem, start: Any, goal: Any, harmonics: int = 2, horizon: float = 1.0,
                     gamma: float = 0.5, initial: ArrayLike | None = None, tol: float = 1e-3,
                     max_iter: int = 300, steps: int = 200, adaptive: bool = False,
@@ -301,7 +458,8 @@ def plan_endogenous(system: DriftlessSystem, start: Any, goal: Any, harmonics: i
         singularity measure evaluated along the path; complex-analytic if
         ``avoid`` is used with complex derivatives.
     avoid : optional :class:`AvoidanceOptions` (needs ``measure``).
-    derivative : "complex", "central" or "auto" (complex if the system is complex-safe).
+    derivative : how ``df/dy`` of the fields is taken for ``J`` (and the measure's gradient):
+        "complex", "central" or "auto" (complex if the system is complex-safe).
     sample_steps : resolution of the returned path (default ``steps``); if
         finer, the plan is re-checked (and polished by further iterations) at
         that resolution, so the reported error is that of the returned path.
@@ -331,34 +489,49 @@ def plan_endogenous(system: DriftlessSystem, start: Any, goal: Any, harmonics: i
     method = derivative if derivative != "auto" else ("complex" if system.complex_safe else "central")
     if method not in ("complex", "central"):
         raise ValueError(f"derivative must be 'complex', 'central' or 'auto', got {derivative!r}")
-    h = 1e-30 if method == "complex" else 1e-6
     sigma: list[float] = []
 
-    def evaluate(lam: Array, n: int) -> dict[str, Any] | None:
+    def trajectories(lams: Array, n: int) -> list[dict[str, Any] | None]:
+        """Nominal RK4 paths of candidate coefficient rows (K, nc), one batch; None where non-finite."""
         with np.errstate(all="ignore"):  # a diverging trajectory is reported, not warned about
-            t, Y = simulate(system, ctrl, _perturbed(lam, h, method), y0, n)
-        if method == "complex":
-            nominal, dY = np.real(Y[0]), np.imag(Y) / h
-        else:
-            nominal, dY = Y[0], (Y[1:nc + 1] - Y[nc + 1:]) / (2 * h)
-        if not (np.all(np.isfinite(nominal)) and np.all(np.isfinite(dY))):
-            return None
-        e = _end_error(system, nominal[-1], goal_p, Rd)
-        out = {"t": t, "nominal": nominal, "e": e, "err": float(np.linalg.norm(e)),
-               "J": _end_variation(system, dY[:, -1], nominal[-1, -4:]).T, "penalty": 0.0}
-        if avoid is not None:
-            if method == "complex":
-                m_all = measure(Y)
-                m, dm = np.real(m_all[0]), np.imag(m_all) / h
-            else:
-                m_all = np.real(measure(Y))
-                m, dm = m_all[0], (m_all[1:nc + 1] - m_all[nc + 1:]) / (2 * h)
-            if not sigma:
-                sigma.append(1.0 if m[0] > 0 else -1.0)
-            viol = np.maximum(0.0, avoid.floor - sigma[0] * m)
-            out["penalty"] = float(np.sum(viol**2))
-            out["grad"] = -2.0 * sigma[0] * dm @ viol
+            try:
+                t, Y, stages = _rk4(system, ctrl, lams, y0, n, keep_stages=True)
+            except np.linalg.LinAlgError:  # a single path that hit an exactly singular matrix
+                return [None]
+            finite = np.all(np.isfinite(Y), axis=(-2, -1))
+            m_all = None
+            if avoid is not None and np.any(finite):
+                m_all = np.full(Y.shape[:-1], np.nan)
+                m_all[finite] = np.real(measure(Y[finite]))
+        out: list[dict[str, Any] | None] = []
+        for k in range(lams.shape[0]):
+            nominal = Y[k]
+            if not finite[k]:
+                out.append(None)
+                continue
+            e = _end_error(system, nominal[-1], goal_p, Rd)
+            ev = {"t": t, "nominal": nominal, "e": e, "err": float(np.linalg.norm(e)), "penalty": 0.0,
+                  "stages": _Stages(stages.y[k], stages.v[k], stages.norms[k])}
+            if m_all is not None:
+                m = m_all[k]
+                if not sigma:
+                    sigma.append(1.0 if m[0] > 0 else -1.0)
+                ev["viol"] = np.maximum(0.0, avoid.floor - sigma[0] * m)
+                ev["penalty"] = float(np.sum(ev["viol"] ** 2))
+            out.append(ev)
         return out
+
+    def linearise(ev: dict[str, Any]) -> bool:
+        """Add the Jacobian ``J`` of (6.16) (and the penalty gradient) to ``ev``; False if not finite."""
+        with np.errstate(all="ignore"):
+            dY = _state_variation(system, ctrl, ev["t"], ev["nominal"], ev["stages"], method)
+            ev["J"] = _end_variation(system, dY[-1].T, ev["nominal"][-1, -4:]).T
+            finite = bool(np.all(np.isfinite(dY)))
+            if avoid is not None:
+                dm = _measure_variation(measure, ev["nominal"], dY, method)  # (nc, N + 1)
+                ev["grad"] = -2.0 * sigma[0] * dm @ ev["viol"]
+                finite = finite and bool(np.all(np.isfinite(ev["grad"])))
+        return finite
 
     def merit(ev: dict[str, Any]) -> float:
         # Error plus the root-sum-square of the floor violations in units of the floor.
@@ -371,10 +544,9 @@ def plan_endogenous(system: DriftlessSystem, start: Any, goal: Any, harmonics: i
     it = 0
     g = gamma
     resolutions = [steps] if sample_steps is None or sample_steps == steps else [steps, sample_steps]
-    cur = evaluate(lam, resolutions[0])
-    for level, n in enumerate(resolutions):
-        if level > 0:
-            cur = evaluate(lam, n)
+    cur: dict[str, Any] | None = None
+    for n in resolutions:
+        cur = trajectories(lam[None], n)[0]
         if cur is None:
             status = "diverged"
             break
@@ -386,38 +558,82 @@ def plan_endogenous(system: DriftlessSystem, start: Any, goal: Any, harmonics: i
             if it >= max_iter:
                 status = "max_iterations"
                 break
-            it += 1
+            if "J" not in cur and not linearise(cur):
+                status = "diverged"
+                break
             J = cur["J"]
             Jp = np.linalg.pinv(J)
-            delta = -g * Jp @ cur["e"]
+            newton = -Jp @ cur["e"]
+            null = np.zeros(nc)
             if avoid is not None and cur["penalty"] > 0.0:
                 z = -avoid.weight * cur["grad"] / max(avoid.floor, 1e-300)
-                delta = delta + z - Jp @ (J @ z)
-            trial = evaluate(lam + delta, n)
+                null = z - Jp @ (J @ z)
+            # The damped scheme tries gamma, gamma/4, ... in turn; the trial paths are independent, so a
+            # few of them are integrated as one batch (a rejected step then costs no extra integration).
+            # Iteration counts, accepted steps and statuses are those of trying them one by one.
+            gs = [g]
             if adaptive:
-                if trial is None or merit(trial) >= merit(cur):
-                    g = g / 4.0
+                while len(gs) < min(3, max_iter - it) and gs[-1] / 4.0 >= 1e-6:
+                    gs.append(gs[-1] / 4.0)
+            trials = trajectories(lam + np.array(gs)[:, None] * newton + null, n)
+            accepted = None
+            for gk, trial in zip(gs, trials):
+                it += 1
+                if adaptive and (trial is None or merit(trial) >= merit(cur)):
+                    g = gk / 4.0
                     if g < 1e-6:
                         status = "stalled"
                         break
                     continue
-                g = min(1.0, 2.0 * g)
+                accepted = (gk, trial)
+                break
+            if status == "stalled":
+                break
+            if accepted is None:
+                continue
+            gk, trial = accepted
+            delta = gk * newton + null
             if trial is None:
                 status = "diverged"
                 lam = lam + delta
                 break
+            if adaptive:
+                g = min(1.0, 2.0 * gk)
             lam, cur = lam + delta, trial
             errors.append(cur["err"])
         if status != "converged":
             break
     if cur is None or status == "diverged":
-        ctrl_t, nominal = simulate(system, ctrl, lam, y0, resolutions[-1]) if cur is None else (cur["t"], cur["nominal"])
+        if cur is None:  # a batch of one: a path that hits an exactly singular matrix turns NaN, not raises
+            with np.errstate(all="ignore"):
+                ctrl_t, paths = simulate(system, ctrl, lam[None], y0, resolutions[-1])
+            nominal = paths[0]
+        else:
+            ctrl_t, nominal = cur["t"], cur["nominal"]
         return PlanResult(False, "diverged", it, float("nan"), lam, ctrl, ctrl_t, nominal, errors)
     t, nominal = cur["t"], cur["nominal"]
     m_nom = None if measure is None else np.real(measure(nominal))
     crossings = [] if m_nom is None else _sign_crossings(t, m_nom)
     return PlanResult(status == "converged", status, it, cur["err"], lam, ctrl, t, nominal, errors, m_nom,
                       crossings)
+
+
+def _measure_variation(measure: Callable[[Array], Array], states: Array, dY: Array, method: str) -> Array:
+    """``dm(y_k) / dLambda`` (n_coefficients, N + 1) from the state variation ``dY`` (N + 1, n, nc).
+
+    The gradient of ``m`` in the state is taken at all samples in one batch (complex step or central
+    differences, as for the fields), then contracted with ``dY`` (chain rule).
+    """
+    n = states.shape[-1]
+    if method == "complex":
+        h = 1e-30
+        grad = np.imag(measure(states[None] + 1j * h * np.eye(n)[:, None, :])) / h  # (n, N + 1)
+    else:
+        eps = 1e-6 * (1.0 + np.abs(states))  # (N + 1, n)
+        step = eps[None] * np.eye(n)[:, None, :]
+        both = np.real(measure(np.concatenate([states[None] + step, states[None] - step])))
+        grad = (both[:n] - both[n:]) / (2.0 * eps.T)
+    return np.einsum("jk,kjc->ck", grad, dY)
 
 
 # --------------------------------------------------------------- the 3-nSPU

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from parakin.geometry.pose import Pose
+from parakin.geometry.rotations import so3_exp
 from parakin.robots.brrps import NBRRPS, BRRPSMode, _pose_distance_h, _twist_update, axis_direction
 
 FloatArray = NDArray[np.float64]
@@ -40,6 +41,10 @@ REASONS = ("did not converge", "changed branch", "out of stroke", "joint limit",
 def _last(poses: Pose) -> Pose:
     """The last sample of a tracked path (poses with a trailing sample axis)."""
     return Pose(poses.position[..., -1, :], poses.rotation[..., -1, :, :])
+
+
+#: Tilts (rad) of the restart seeds of :func:`via_pose`: roll and pitch of either sign.
+VIA_TILT = 0.02
 
 
 def via_pose(
@@ -52,13 +57,52 @@ def via_pose(
     ``first_angles``) and in ``second`` (``second_angles``); the step is
     ``d = -C^+ c`` in homogenised twist coordinates (``C`` the constraint
     Jacobian), i.e. the least change of pose. Returns (pose, converged, residual).
+
+    Restarts. The leg planes are vertical (they hold ``z``), so at a level
+    platform (roll = pitch = 0) the rows ``[w_i, (R b_i) x w_i]`` of ``C`` have no
+    roll, pitch or heave entries (``R b_i`` and ``w_i`` are horizontal): ``C`` has
+    rank 3 < 4 and tilting the platform changes the residual only to second
+    order, so Newton from a level start cannot move towards a via pose that needs
+    a tilt (e.g. every maneuver that turns a level platform about ``z``, the
+    prototype's normal maneuver of sec. 3.5). Where Newton from ``start`` fails it
+    is restarted from ``start`` tilted by :data:`VIA_TILT` in roll or pitch (four
+    seeds); of the converged restarts the one nearest to ``start`` is kept.
     """
     legs = tuple(first) + tuple(second)
     angles = np.concatenate([np.asarray(first_angles, float), np.asarray(second_angles, float)], axis=-1)
-    scale = robot.characteristic_length
     shape = np.broadcast_shapes(start.shape, angles.shape[:-1])
     position = np.broadcast_to(start.position, shape + (3,)).copy()
     rotation = np.broadcast_to(start.rotation, shape + (3, 3)).copy()
+    angles = np.broadcast_to(angles, shape + angles.shape[-1:])
+    position, rotation, err = _via_newton(robot, position, rotation, legs, angles, tol, max_iter)
+    scale = robot.characteristic_length
+    failed = ~(err <= tol * scale)
+    if failed.any():
+        p0, r0, ang = position[failed], rotation[failed], angles[failed]
+        s0 = Pose(np.broadcast_to(start.position, shape + (3,))[failed],
+                  np.broadcast_to(start.rotation, shape + (3, 3))[failed])
+        best_p, best_r, best_e = p0, r0, err[failed]
+        best_d = np.full(len(p0), np.inf)
+        for axis in (0, 1):
+            for sign in (1.0, -1.0):
+                tilt = np.zeros(3)
+                tilt[axis] = sign * VIA_TILT
+                seed_r = so3_exp(tilt) @ s0.rotation
+                p, r, e = _via_newton(robot, s0.position.copy(), seed_r, legs, ang, tol, max_iter)
+                d = _pose_distance_h(Pose(p, r), s0, scale)
+                better = (e <= tol * scale) & (d < best_d)
+                best_p = np.where(better[:, None], p, best_p)
+                best_r = np.where(better[:, None, None], r, best_r)
+                best_e = np.where(better, e, best_e)
+                best_d = np.where(better, d, best_d)
+        position[failed], rotation[failed], err[failed] = best_p, best_r, best_e
+    return Pose(position, rotation), err <= tol * scale, err
+
+
+def _via_newton(robot: NBRRPS, position: FloatArray, rotation: FloatArray, legs: tuple[int, ...], angles: FloatArray,
+                tol: float, max_iter: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Minimum-norm Newton on the plane conditions of :func:`via_pose` from one seed per entry (batched)."""
+    scale = robot.characteristic_length
     w = axis_direction(angles)
     residual = robot.plane_residual(Pose(position, rotation), legs, angles)
     err = np.linalg.norm(residual, axis=-1)
@@ -87,7 +131,7 @@ def via_pose(
         rotation = np.where(accept[..., None, None], new_r, rotation)
         residual = np.where(accept[..., None], new_res, residual)
         err = np.where(accept, new_err, err)
-    return Pose(position, rotation), err <= tol * scale, err
+    return position, rotation, err
 
 
 def structure_objective(mode: BRRPSMode, pose: Pose) -> FloatArray:

@@ -34,9 +34,11 @@ SectionFunction = Callable[[Any, Any], list[dict[str, Any]]]
 #: The modules registering the built-in sections (imported on first use).
 FAMILY_MODULES = (
     "parakin.report.sections_ns2ups",
+    "parakin.report.sections_brrps",
     "parakin.report.sections_3nspu",
     "parakin.report.sections_linapod",
     "parakin.report.sections_par4",
+    "parakin.report.sections_schoenflies",
     "parakin.report.sections_redundant",
 )
 

@@ -11,12 +11,14 @@ platform reference point).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, model_validator
+from scipy.linalg.lapack import dgesv as _dgesv
 from scipy.optimize import brentq
 
 from parakin.geometry.pose import Pose, TaskSpace
@@ -121,7 +123,15 @@ class GoughStewart(SPSLegRobot):
         Pass the pose's ``ik`` to reuse its leg vectors.
         """
         unit, rotated = self._legs(pose, ik)
-        return np.concatenate([unit, np.cross(rotated, unit)], axis=-1)
+        jac = np.empty(unit.shape[:-1] + (6,), dtype=float)
+        jac[..., :3] = unit
+        # (R b_i) x g_i by components: np.cross moves axes and copies, 3x slower on batches.
+        r0, r1, r2 = rotated[..., 0], rotated[..., 1], rotated[..., 2]
+        g0, g1, g2 = unit[..., 0], unit[..., 1], unit[..., 2]
+        np.subtract(r1 * g2, r2 * g1, out=jac[..., 3])
+        np.subtract(r2 * g0, r0 * g2, out=jac[..., 4])
+        np.subtract(r0 * g1, r1 * g0, out=jac[..., 5])
+        return jac
 
     def static_forces(self, pose: Pose, wrench: FloatArray) -> FloatArray:
         """Actuator forces ``tau`` that balance an external wrench ``w = [f, m]`` on the platform.
@@ -151,12 +161,12 @@ class GoughStewart(SPSLegRobot):
             raise ValueError(f"joints must have shape (..., 6), got {joints.shape}")
         guess = guess or self.home
         shape = joints.shape[:-1]
-        position = np.broadcast_to(guess.position, shape + (3,)).copy()
-        rotation = np.broadcast_to(guess.rotation, shape + (3, 3)).copy()
-        if shape == ():
-            fast = _newton_single(self, joints, position, rotation, tol, max_iter)
+        if shape == () and guess.position.shape == (3,):
+            fast = _newton_single(self, joints, guess.position, guess.rotation, tol, max_iter)
             if fast is not None:
                 return fast
+        position = np.broadcast_to(guess.position, shape + (3,)).copy()
+        rotation = np.broadcast_to(guess.rotation, shape + (3, 3)).copy()
         return _levenberg_marquardt(self, joints, position, rotation, tol, max_iter, translate=True)
 
     def forward_kinematics_all(self, joints: NDArray, *, certify: bool = True) -> "AllSolutions":
@@ -250,54 +260,63 @@ class GoughStewart(SPSLegRobot):
         return payload, bool(sol.complete)
 
 
-def _rodrigues(w: FloatArray) -> FloatArray:
-    """exp([w]x) for one small rotation vector (the single-pose fast path; see so3_exp)."""
-    t2 = w @ w
-    if t2 < 1e-16:
-        a, b = 1.0 - t2 / 6.0, 0.5 - t2 / 24.0
-    else:
-        t = np.sqrt(t2)
-        a, b = np.sin(t) / t, (1.0 - np.cos(t)) / t2
-    k = np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
-    return np.eye(3) + a * k + b * (k @ k)
-
-
 def _newton_single(
     robot: "GoughStewart", target: FloatArray, position: FloatArray, rotation: FloatArray, tol: float, max_iter: int
 ) -> ForwardKinematics | None:
-    """Undamped Newton for one pose with few numpy calls (FK latency).
+    """Undamped Newton for one pose in Python floats (the FK latency path).
 
-    Returns None (so the caller falls back to the damped batched solver) when a
-    step does not decrease the residual or the Jacobian is singular.
+    The same iteration as the batched solver without damping: leg vectors
+    ``w_i = p + R b_i - a_i``, rows ``[g_i, (R b_i) x g_i]`` of the inverse
+    Jacobian, the step ``J [v, omega] = -(l - target)``, ``p += v``,
+    ``R = exp([omega]x) R`` (Rodrigues: ``I + a K + b K^2`` with
+    ``K^2 = w w^T - |w|^2 I``). For one pose, numpy's per-call overhead on
+    3x6 arrays costs more than the arithmetic, so the leg loop is scalar and
+    only the 6x6 solve goes to LAPACK (``dgesv``). Returns None (so the caller
+    falls back to the damped batched solver) when a step does not decrease the
+    max leg-length error or the Jacobian is singular.
     """
-    base_t = robot.base_points.T
-    plat_t = robot.platform_points.T
-    jac = np.empty((6, 6))
+    sqrt, sin, cos = math.sqrt, math.sin, math.cos
+    base, plat, lengths_wanted = robot.base_points.tolist(), robot.platform_points.tolist(), target.tolist()
+    px, py, pz = position.tolist()
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
     threshold = tol * robot.characteristic_length
-    previous = np.inf
+    previous = math.inf
     for iteration in range(max_iter + 1):
-        rb = rotation @ plat_t
-        w = rb + position[:, None] - base_t
-        lengths = np.sqrt((w * w).sum(axis=0))
-        residual = lengths - target
-        err = np.abs(residual).max()
+        rows, residual, err = [], [], 0.0
+        for (ax, ay, az), (bx, by, bz), wanted in zip(base, plat, lengths_wanted):
+            ux, uy, uz = r00 * bx + r01 * by + r02 * bz, r10 * bx + r11 * by + r12 * bz, r20 * bx + r21 * by + r22 * bz
+            wx, wy, wz = ux + px - ax, uy + py - ay, uz + pz - az
+            length = sqrt(wx * wx + wy * wy + wz * wz)
+            e = length - wanted
+            err = max(err, abs(e))
+            residual.append(e)
+            gx, gy, gz = wx / length, wy / length, wz / length
+            rows.append((gx, gy, gz, uy * gz - uz * gy, uz * gx - ux * gz, ux * gy - uy * gx))
         if err <= threshold:
-            pose = Pose(position, rotation)
-            return ForwardKinematics(pose, np.bool_(True), np.float64(err), np.int_(iteration))
+            rot = np.array([[r00, r01, r02], [r10, r11, r12], [r20, r21, r22]])
+            return ForwardKinematics(Pose(np.array([px, py, pz]), rot), np.bool_(True), np.float64(err), np.int_(iteration))
         if not err < previous or iteration == max_iter:
             return None
         previous = err
-        g = w / lengths
-        jac[:, :3] = g.T
-        jac[:, 3] = rb[1] * g[2] - rb[2] * g[1]
-        jac[:, 4] = rb[2] * g[0] - rb[0] * g[2]
-        jac[:, 5] = rb[0] * g[1] - rb[1] * g[0]
-        try:
-            step = np.linalg.solve(jac, -residual)
-        except np.linalg.LinAlgError:
+        _, _, step, info = _dgesv(np.array(rows), np.array(residual), overwrite_a=1, overwrite_b=1)
+        if info != 0:
             return None
-        position = position + step[:3]
-        rotation = _rodrigues(step[3:]) @ rotation
+        s0, s1, s2, w0, w1, w2 = (-step).tolist()
+        px, py, pz = px + s0, py + s1, pz + s2
+        t2 = w0 * w0 + w1 * w1 + w2 * w2
+        if t2 < 1e-16:
+            a, b = 1.0 - t2 / 6.0, 0.5 - t2 / 24.0
+        else:
+            t = sqrt(t2)
+            a, b = sin(t) / t, (1.0 - cos(t)) / t2
+        e00, e01, e02 = 1.0 + b * (w0 * w0 - t2), -a * w2 + b * w0 * w1, a * w1 + b * w0 * w2
+        e10, e11, e12 = a * w2 + b * w0 * w1, 1.0 + b * (w1 * w1 - t2), -a * w0 + b * w1 * w2
+        e20, e21, e22 = -a * w1 + b * w0 * w2, a * w0 + b * w1 * w2, 1.0 + b * (w2 * w2 - t2)
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = (
+            e00 * r00 + e01 * r10 + e02 * r20, e00 * r01 + e01 * r11 + e02 * r21, e00 * r02 + e01 * r12 + e02 * r22,
+            e10 * r00 + e11 * r10 + e12 * r20, e10 * r01 + e11 * r11 + e12 * r21, e10 * r02 + e11 * r12 + e12 * r22,
+            e20 * r00 + e21 * r10 + e22 * r20, e20 * r01 + e21 * r11 + e22 * r21, e20 * r02 + e21 * r12 + e22 * r22,
+        )
     return None
 
 

@@ -393,8 +393,10 @@ def example_design() -> NSPURobot:
     ``A_i`` (``B_i``) at the vertices of equilateral triangles of circumradius
     39.7 (11.76) centred at ``O`` (``P``), with ``A_3``, ``B_3`` on the negative
     x axis; ``r_i = w4_i^e`` point radially outward at 45 degrees above the
-    triangle plane. The printed table is this geometry rounded to 4 digits
-    (its unit vectors have norm 0.9995); here it is built exactly.
+    triangle plane. Here it is built exactly from the text; the printed table
+    truncates the unit vectors to three decimals (norm 0.9995) and has two
+    slips (a_1x = 19.84 for 19.85; b_1, b_2 at 11.766 from P, not 11.76): see
+    :mod:`parakin.examples.nspu`.
     """
     phi = np.deg2rad([-60.0, 60.0, 180.0])
     radial = np.stack([np.cos(phi), np.sin(phi), np.zeros(3)], axis=-1)
