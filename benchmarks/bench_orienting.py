@@ -3,8 +3,9 @@
 Batched: the vectorised closed forms of :mod:`parakin.planning.orienting` over
 10^4 random (q_I, q_F) pairs (r_hat = z; the bilinear three-move on its own
 model). Baseline: a straightforward per-pair implementation in plain Python/
-math of the same equations (two-move: scipy's bounded scalar minimiser after a
-coarse grid; one-move: the same grid scan of (8.28) with scipy's brentq).
+math of the same equations (two-move: the same closed-form global minimum of
+theta1^2 + theta2^2, no search; one-move: the same grid scan of (8.28) with
+scipy's brentq).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import math
 import time
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import brentq
 
 from parakin.planning import orienting as o
 
@@ -45,21 +46,21 @@ def _bilinear_pair(qi, qf):
     return 0.5 * (sp - sm), math.atan2(math.hypot(g[2], g[3]), math.hypot(g[0], g[1])), 0.5 * (sp + sm)
 
 
-def _two_move_cost(qt, a1):
-    a, b, c, d = qt
-    den = b * math.cos(a1) - c * math.sin(a1)
-    h1 = math.atan(d / den) if den != 0 else math.copysign(math.pi / 2, d)
-    w2 = a * math.cos(h1) + (c * math.cos(a1) + b * math.sin(a1)) * math.sin(h1)
-    return 4 * (h1 * h1 + math.acos(min(1.0, abs(w2))) ** 2)
-
-
 def _two_move_pair(qi, qf):
-    qt = _qT(qi, qf)
-    grid = [-math.pi / 2 + math.pi * k / 32 for k in range(32)]
-    best = min(grid, key=lambda x: _two_move_cost(qt, x))
-    res = minimize_scalar(lambda x: _two_move_cost(qt, x), bounds=(best - math.pi / 32, best + math.pi / 32),
-                          method="bounded", options={"xatol": 1e-7})
-    return res.x
+    """The closed-form global minimum (bisector of the projections of 1 and q_T, see two_move_parameters)."""
+    a, b, c, d = _qT(qi, qf)
+    if a < 0:
+        a, b, c, d = -a, -b, -c, -d
+    rho = math.hypot(b, c)
+    bh, ch = (b / rho, c / rho) if rho > 0 else (1.0, 0.0)
+    om = (b * b + c * c + d * d) / (1 + a)
+    x, y = bh * om - ch * d, ch * om + bh * d
+    a1, th1 = math.atan2(x, y), 2 * math.atan2(math.hypot(x, y), rho)
+    s1, c1 = math.sin(th1 / 2), math.cos(th1 / 2)
+    w2, x2, y2, _ = _qmul((a, b, c, d), (c1, -s1 * math.sin(a1), -s1 * math.cos(a1), 0.0))
+    if w2 < 0:
+        w2, x2, y2 = -w2, -x2, -y2
+    return a1, th1, math.atan2(x2, y2), 2 * math.atan2(math.hypot(x2, y2), w2)
 
 
 def _f828(w, q):

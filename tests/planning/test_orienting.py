@@ -124,7 +124,7 @@ def test_closed_forms_reach_any_target(q1, q2, r):
     s = o.one_move_parameters(q1, q2, r)
     assert s["converged"]
     assert quat_distance(o.compose_one_move(s["omega"], s["delta"], s["A"], s["omega0"]), qT) < 1e-9
-    assert s["constraint_residual"] < 1e-9
+    assert s["constraint_residual"] < 1e-9 and s["target_error"] < 1e-9
     g, w = o.three_move_bilinear_parameters(q1, q2)
     assert np.allclose(g, o.bl.three_move_gamma(w), atol=1e-12)
 
@@ -134,18 +134,21 @@ def test_closed_forms_reach_any_target(q1, q2, r):
        st.sampled_from(["three-move", "two-move", "one-move"]))
 def test_integration_agrees_with_closed_form(ex, ey, g, axis, angle, method):
     """Every move's angular velocity is normal to r_hat, and integrating the leg rates through J reaches the
-    target to 1e-9 rad whenever the path keeps away from singularities (otherwise the plan says so)."""
+    target to 1e-9 rad whenever the path keeps away from singularities (inverse condition > 0.02); the plan
+    reports near-singularity exactly below the planner's threshold 0.01, and between 0.01 and 0.02 it
+    either reaches the target or says not-reached (hypothesis found a three-move at 0.0109 that reached
+    q_F to 3e-12 with no near-singularity flag, which the former either/or at 0.02 rejected)."""
     robot = workspace_example_design()
     q1 = robot.orientation_from_midpoint(ex, ey, g)
     q2 = quat_multiply(quat_from_axis_angle(axis[1:] + 1e-3, angle), q1)
     plan = o.plan_maneuver(robot, q1, q2, method, n_samples=121)
     assert np.max(np.abs(plan.angular_velocity @ robot.r_hat)) < 1e-9
     assert plan.closed_form_error < 1e-9
+    assert ("near-singularity" in plan.issues) == (plan.min_inverse_condition < 0.01)
     if plan.min_inverse_condition > 0.02:
         assert plan.orientation_error < 1e-9, plan.issues
-        assert "near-singularity" not in plan.issues
     else:
-        assert "near-singularity" in plan.issues
+        assert plan.orientation_error < 1e-8 or "not-reached" in plan.issues
 
 
 def test_bilinear_plan_integration_random():
@@ -221,9 +224,11 @@ def test_registered_seed_examples_agree():
 
 
 def test_one_move_of_a_full_turn_quaternion_is_no_motion():
-    """q_F = -q_I is the same orientation (q_T = -1). The candidate 'delta = 2 pi about an undefined
-    axis' solves (8.28) numerically but has a non-zero rate about r_hat; the planner must pick the
-    rest maneuver instead (found by hypothesis)."""
+    """q_F = -q_I is the same orientation (q_T = -1; found by hypothesis). (8.28) vanishes where
+    q' = q(w, z)* q_T = +-1, where the axis of q' is undefined: the candidate with the axis taken from q'
+    had A = 0 but a rate 2 pi about r_hat. There A now comes from (8.29), A = sqrt(delta^2 - w^2), and
+    delta from (8.20), so every candidate is admissible; the smallest is the rest A = 0 (see
+    test_one_move_degenerate.py)."""
     q = np.array([0.0, 0.0, 1.0, 0.0])
     s = o.one_move_parameters(q, -q)
     assert s["converged"] and s["constraint_residual"] < 1e-9 and s["A"] < 1e-9

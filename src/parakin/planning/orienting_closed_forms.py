@@ -13,8 +13,9 @@ into time-sampled, independently verified plans.
 * ``three-move``: rotations about the x, y, x axes of a frame whose z axis is
   ``r_hat`` (sec. 8.3, eqs. (8.6)-(8.10), with the change of reference of sec. 8.3).
 * ``two-move``: two rotations about axes ``(sin a_i, cos a_i, 0)`` of that frame
-  (sec. 8.4, eqs. (8.11)-(8.15)), the free angle ``a_1`` minimising
-  ``theta_1^2 + theta_2^2``.
+  (sec. 8.4, eqs. (8.11)-(8.15)), the free first move minimising
+  ``theta_1^2 + theta_2^2`` in closed form (the cost has exactly two basins, centred
+  by symmetry; proof in :func:`two_move_parameters`).
 * ``one-move``: the continuous maneuver ``q(t) = q(w t, r) q(delta t, p) q_I`` of
   sec. 8.5 (eqs. (8.16)-(8.31)), all roots of (8.28) in ``|w| <= 2 pi`` (a
   complete bracket: ``|w| <= delta <= 2 pi``) for both signs of ``q_T``, the one
@@ -27,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from parakin.geometry import quat_conjugate, quat_from_axis_angle, quat_multiply, quat_normalize
+from parakin.geometry import quat_conjugate, quat_distance, quat_from_axis_angle, quat_multiply, quat_normalize
 from parakin.robots import ns2ups_bilinear as bl
 
 FloatArray = NDArray[np.float64]
@@ -135,6 +136,16 @@ def _two_move_axis(alpha: FloatArray) -> FloatArray:
     return np.stack([np.sin(alpha), np.cos(alpha), np.zeros_like(alpha)], axis=-1)
 
 
+def _second_move(qT: FloatArray, a1: FloatArray, th1: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``(alpha, theta)`` given the first move: ``q2 = q_T q1*`` with ``w_2 >= 0``, (8.14)-(8.15) as atan2."""
+    q1 = np.concatenate([np.cos(th1 / 2)[..., None], np.sin(th1 / 2)[..., None] * _two_move_axis(a1)], axis=-1)
+    q2 = quat_multiply(qT, quat_conjugate(q1))
+    q2 = np.where(q2[..., :1] < 0.0, -q2, q2)
+    th2 = 2.0 * np.arctan2(np.hypot(q2[..., 1], q2[..., 2]), q2[..., 0])
+    a2 = np.arctan2(q2[..., 1], q2[..., 2])
+    return np.stack([a1, a2], axis=-1), np.stack([th1, th2], axis=-1)
+
+
 def two_move_from_free_angle(q_rel: ArrayLike, alpha1: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """``(alpha, theta)`` of the two-move maneuver for a given free angle ``alpha_1``, eqs. (8.13)-(8.15).
 
@@ -144,6 +155,8 @@ def two_move_from_free_angle(q_rel: ArrayLike, alpha1: ArrayLike) -> tuple[Float
     ``alpha_2 = atan2(x_2, y_2)`` (8.14) and ``theta_2 = 2 atan2(|(x_2, y_2)|, w_2)``
     in [0, pi] (8.15), after choosing the sign of ``q2`` with ``w_2 >= 0``
     (the composition is then ``+-q_T``, the same rotation). Shapes (..., 2).
+    At ``d = 0`` this parametrisation misses the optimal decomposition (see
+    :func:`two_move_parameters`, which does not use it).
     """
     qT = np.asarray(q_rel, dtype=float)
     a1 = np.broadcast_to(np.asarray(alpha1, dtype=float), qT.shape[:-1])
@@ -151,74 +164,82 @@ def two_move_from_free_angle(q_rel: ArrayLike, alpha1: ArrayLike) -> tuple[Float
     den = b * np.cos(a1) - c * np.sin(a1)
     sgn = np.where(den >= 0.0, 1.0, -1.0)
     th1 = 2.0 * np.arctan2(d * sgn, np.abs(den))
-    q1 = np.concatenate([np.cos(th1 / 2)[..., None], np.sin(th1 / 2)[..., None] * _two_move_axis(a1)], axis=-1)
-    q2 = quat_multiply(qT, quat_conjugate(q1))
-    q2 = np.where(q2[..., :1] < 0.0, -q2, q2)
-    th2 = 2.0 * np.arctan2(np.hypot(q2[..., 1], q2[..., 2]), q2[..., 0])
-    a2 = np.arctan2(q2[..., 1], q2[..., 2])
-    return np.stack([a1, a2], axis=-1), np.stack([th1, th2], axis=-1)
+    return _second_move(qT, a1, th1)
 
 
-def _two_move_cost(a: FloatArray, d: FloatArray, rho: FloatArray, cb: FloatArray, sb: FloatArray) -> FloatArray:
-    """``theta_1^2 + theta_2^2`` with ``cb, sb = cos, sin`` of ``beta = alpha_1 + atan2(c, b)`` (period pi).
+def two_move_parameters(q_start: ArrayLike, q_target: ArrayLike,
+                        r_hat: ArrayLike = _Z) -> tuple[FloatArray, FloatArray]:
+    r"""Two-move maneuver of least ``theta_1^2 + theta_2^2`` (seed 000 sec. 8.4, eqs. (8.11)-(8.15); sec. 8.6.2).
 
-    With ``den = rho cos(beta)``, (8.13) gives ``cos(theta_1/2), sin(theta_1/2)
-    = (|den|, sgn(den) d) / hypot(den, d)``; then ``cos(theta_2/2)`` is the
-    scalar part of ``q_T q1*`` (first equation of sec. 8.4).
-    """
-    den = rho * cb
-    sgn = np.where(den >= 0.0, 1.0, -1.0)
-    n = np.hypot(den, d)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        w2 = np.where(n > 0.0, np.abs(a * np.abs(den) + rho * sb * sgn * d) / n, np.abs(a))
-    h1 = np.arctan2(sgn * d, np.abs(den))
-    h2 = np.arccos(np.clip(w2, -1.0, 1.0))
-    return 4.0 * (h1 * h1 + h2 * h2)
+    The global minimum is found in closed form, with no search, by the argument below.
 
+    **Reduction to a great circle.** Let ``q = (a, b, c, d)`` be ``q_T`` in the aligned
+    frame (:func:`relative_rotation`), with its sign chosen so that ``a >= 0`` (``q`` and
+    ``-q`` are the same rotation). A decomposition ``q = q2 q1`` (8.11) is a horizontal
+    unit quaternion ``q1 = (w, x, y, 0)`` for which ``q2 = q q1*`` is horizontal too. The
+    z part of ``q q1*`` is ``d w + c x - b y`` (the fourth equation of sec. 8.4), so ``q1``
+    ranges over the great circle ``C = S^3 cap P`` with ``P = {(w, x, y, 0): d w + c x - b y = 0}``,
+    ``+-q1`` being one rotation. Since ``|theta_i|/2`` is the angle between ``+-q_i`` and
+    ``1``, and ``Re(q q1*) = <q, q1>``, the cost is
+    ``J = 4 [arccos^2 |<q1, 1>| + arccos^2 |<q1, q>|]``, and only the orthogonal projections
+    ``1_P``, ``q_P`` of ``1`` and ``q`` onto ``P`` matter. With the normal
+    ``m = (d, c, -b)``, ``|m|^2 = 1 - a^2``, both projections have length
+    ``r = rho / sqrt(rho^2 + d^2)`` (``rho = hypot(b, c)``), and ``<1_P, q_P> = a r^2``, so
+    they make the angle ``Delta`` with ``cos Delta = a``, in ``(0, pi/2]`` for ``q != 1``.
+    Writing ``q1 = cos(phi) u + sin(phi) v`` with ``u = 1_P / r`` gives
+    ``J(phi) / 4 = g(phi) + g(phi - Delta)``, ``g(s) = arccos^2(r |cos s|)``, period ``pi``.
 
-def two_move_parameters(q_start: ArrayLike, q_target: ArrayLike, r_hat: ArrayLike = _Z,
-                        n_grid: int = 64, n_golden: int = 28) -> tuple[FloatArray, FloatArray]:
-    """Two-move maneuver minimising ``theta_1^2 + theta_2^2`` over the free angle (sec. 8.4, 8.6.2).
+    **Exactly two basins, both centred.** On ``|s| < pi/2``, ``g = h^2`` with
+    ``h = arccos(r cos s) > 0`` and ``h'' = r (1 - r^2) cos(s) (1 - r^2 cos^2 s)^{-3/2} >= 0``,
+    so ``g'' = 2 h'^2 + 2 h h'' > 0`` for ``0 < r <= 1`` (``r = 1`` is ``g = s^2``): ``g``
+    is strictly convex between its kinks at ``s = pi/2 (mod pi)``, where its one-sided
+    slopes are ``+pi r`` and ``-pi r`` (a concave kink, never a minimum). So ``J`` is
+    strictly convex on each of the two open arcs into which the kinks ``phi = pi/2`` and
+    ``phi = Delta + pi/2`` cut the circle, and it has exactly two local minima, one per arc.
+    The reflection ``phi -> Delta - phi`` leaves ``J`` unchanged and maps each arc onto
+    itself, so each minimum is the arc's centre: ``phi = Delta/2`` (the bisector of ``1_P``
+    and ``q_P``) with ``J = 8 arccos^2(r cos(Delta/2))``, and ``phi = Delta/2 + pi/2`` (the
+    bisector of ``1_P`` and ``-q_P``) with ``J = 8 arccos^2(r sin(Delta/2))``. Because
+    ``Delta <= pi/2``, the global minimum is the first (the two tie when ``a = 0``).
 
-    The cost depends on ``alpha_1`` through ``beta = alpha_1 + atan2(c, b)``
-    only and has period pi in it (``alpha_1 + pi`` with ``-theta_1`` is the same
-    move). A grid of ``n_grid`` values of ``beta`` in [-pi/2, pi/2) locates the
-    global minimum, golden-section search refines it (to ~1e-6 rad in the
-    angle, ~1e-12 in the cost, which is flat there).
+    **Closed form.** ``(1 - a)(1_P + q_P)`` is ``(rho^2, b(1-a) - c d, c(1-a) + b d, 0)``. Dividing it by ``rho``,
+    ``q1`` is proportional to ``(rho, b^ (1-a) - c^ d, c^ (1-a) + b^ d, 0)`` with ``(b^, c^) = (b, c)/rho`` and
+    ``1 - a = (b^2 + c^2 + d^2)/(1 + a)`` (free of cancellation near ``q = 1``). So
+    ``alpha_1 = atan2(x, y)``, ``theta_1 = 2 atan2(hypot(x, y), w)``, and
+    ``|theta_1| = |theta_2| = 2 arccos(rho / sqrt(2 (1 - a)))``: the minimum splits the turn
+    equally. Then ``q2 = q q1*`` with ``w_2 >= 0`` gives ``alpha_2``, ``theta_2`` as in
+    (8.14)-(8.15). Degenerate cases: ``rho = 0`` (``q_T`` is a turn about ``r_hat``,
+    ``r = 0``) makes ``J`` the constant ``2 pi^2`` on ``C``, so every decomposition is
+    optimal and ``(b^, c^) = (1, 0)`` picks two half-turns; ``q = 1`` gives ``theta = 0``.
+
+    **Why not a grid over alpha_1.** The seed parametrises ``C`` by ``alpha_1``
+    (8.13) and scans it (sec. 8.6.2). For ``d != 0`` that is a homeomorphism of ``C/+-``
+    (``1`` is not in ``P``, so ``P`` projects injectively onto the (x, y) plane), and
+    ``J(alpha_1)`` also has exactly two basins. But near ``b cos(alpha_1) - c sin(alpha_1) = 0``
+    their width in ``alpha_1`` is ``O(|d| / rho)``, so a fixed grid misses the minimum for
+    small ``|d|``. At ``d = 0``, (8.13) gives ``theta_1 = 0`` for every ``alpha_1`` except
+    the 0/0 direction, where the optimal split (two equal turns about the axis of ``q_T``)
+    lies.
 
     Returns
     -------
     alpha, theta : ndarray, shape (..., 2)
-        Axes ``(sin a_i, cos a_i, 0)`` of the aligned frame and angles of the
-        first and second move.
+        Axes ``(sin a_i, cos a_i, 0)`` of the aligned frame and angles of the first
+        and second move. ``theta_i`` is in ``[0, pi]`` and ``alpha_i`` in ``(-pi, pi]``.
+        The composition ``compose_two_move(alpha, theta)`` is ``+-q_T`` (one rotation).
     """
     qT = relative_rotation(q_start, q_target, r_hat)
-    a, b, c, d = (x[..., None] for x in np.moveaxis(qT, -1, 0))
+    q = np.where(qT[..., :1] < 0.0, -qT, qT)
+    a, b, c, d = np.moveaxis(q, -1, 0)
     rho = np.hypot(b, c)
-    psi = np.arctan2(c, b)
-    grid = -0.5 * np.pi + np.pi * np.arange(n_grid) / n_grid
-    cost = _two_move_cost(a, d, rho, np.cos(grid), np.sin(grid))
-    best = grid[np.argmin(cost, axis=-1)][..., None]
-    h = np.pi / n_grid
-    lo, hi = best - h, best + h
-    g = 0.5 * (np.sqrt(5.0) - 1.0)
-
-    def cost_at(x: FloatArray) -> FloatArray:
-        return _two_move_cost(a, d, rho, np.cos(x), np.sin(x))
-
-    x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
-    f1, f2 = cost_at(x1), cost_at(x2)
-    for _ in range(n_golden):
-        left = f1 < f2  # the minimum lies in [lo, x2]
-        hi = np.where(left, x2, hi)
-        lo = np.where(left, lo, x1)
-        x1, x2, f1, f2 = (np.where(left, hi - g * (hi - lo), x2), np.where(left, x1, lo + g * (hi - lo)),
-                          np.where(left, np.nan, f2), np.where(left, f1, np.nan))
-        fx = cost_at(np.where(left, x1, x2))
-        f1 = np.where(left, fx, f1)
-        f2 = np.where(left, f2, fx)
-    beta = 0.5 * (lo + hi)[..., 0]
-    return two_move_from_free_angle(qT, _wrap(beta - psi[..., 0]))
+    pos = rho > 0.0
+    safe = np.where(pos, rho, 1.0)
+    bh, ch = np.where(pos, b / safe, 1.0), np.where(pos, c / safe, 0.0)
+    om = (b * b + c * c + d * d) / (1.0 + a)  # 1 - a for unit q, accurate near q = 1
+    x1, y1 = bh * om - ch * d, ch * om + bh * d
+    a1 = np.arctan2(x1, y1)
+    th1 = 2.0 * np.arctan2(np.hypot(x1, y1), rho)
+    return _second_move(q, a1, th1)
 
 
 def compose_two_move(alpha: ArrayLike, theta: ArrayLike) -> FloatArray:
@@ -250,21 +271,77 @@ def one_move_residual(q_rel: ArrayLike, omega: ArrayLike) -> FloatArray:
     return 2.0 * dp * np.arctan2(v, ap) + np.asarray(omega) * v
 
 
+def _itp(q: FloatArray, lo: FloatArray, hi: FloatArray, flo: FloatArray, fhi: FloatArray, h0: float,
+         n_iter: int, n_all: int = 16) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Refine brackets ``[lo, hi]`` (``flo fhi < 0``, width ``h0``) of (8.28) by the ITP method.
+
+    ITP (Oliveira & Takahashi, ACM TOMS 47 (2021) 5) with ``kappa1 = 0.2 / h0``,
+    ``kappa2 = 2``, ``n0 = 1``: regula falsi, truncated towards the midpoint and
+    projected so that after ``n_iter`` steps every bracket is at most
+    ``h0 / 2^(n_iter - 1)`` wide (bisection's worst case), superlinear where (8.28)
+    is smooth. After ``n_all`` steps only the brackets still moving are iterated
+    (those neither ``2 eps`` wide nor stalled on an endpoint, where the regula falsi
+    step is below one ulp); these are the kinks of (8.28) at ``v' = 0``.
+    """
+    kappa1, eps = 0.2 / h0, h0 / 2.0 ** n_iter
+    s_hi = -np.sign(flo)
+    l, h, fl, fh, qq, s, sub = lo, hi, flo, fhi, q, s_hi, None
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for j in range(n_iter):
+            if j == n_all > 0:
+                sub = np.nonzero(moving)[0]
+                lo, hi, flo, fhi = l, h, fl, fh
+                if sub.size == 0:
+                    return lo, hi, flo, fhi
+                l, h, fl, fh, qq, s = l[sub], h[sub], fl[sub], fh[sub], q[sub], s_hi[sub]
+            width, mid = h - l, 0.5 * (l + h)
+            gap = mid - (fh * l - fl * h) / (fh - fl)  # from the regula falsi point
+            r = np.maximum(eps * 2.0 ** (n_iter - j) - 0.5 * width, 0.0)
+            x = mid - np.sign(gap) * np.minimum(np.maximum(np.abs(gap) - kappa1 * width * width, 0.0), r)
+            moving = (width > 2.0 * eps) & (x != l) & (x != h)
+            fx = one_move_residual(qq, x)
+            up = fx * s >= 0.0
+            l, fl, h, fh = np.where(up, l, x), np.where(up, fl, fx), np.where(up, x, h), np.where(up, fx, fh)
+    if sub is None:
+        return l, h, fl, fh
+    lo[sub], hi[sub], flo[sub], fhi[sub] = l, h, fl, fh
+    return lo, hi, flo, fhi
+
+
 def one_move_candidates(q_rel: ArrayLike, n_grid: int = 64, n_iter: int = 45) -> dict[str, FloatArray]:
     """All roots of (8.28) in ``|w| <= 2 pi`` for ``q_T`` and ``-q_T``, batched.
 
-    Every root gives a maneuver: ``delta = 2 atan2(|v'|, a')`` (8.26),
-    ``p = v'/|v'|``, ``A cos w0 = delta p_x``, ``A sin w0 = delta p_y``
-    ((8.29)-(8.30) in a form valid in every quadrant). The bracket is complete
-    because ``|w| = delta |p_z| <= delta <= 2 pi``. Sign changes of (8.28) on a
-    grid of ``n_grid`` points per sign are refined by the Illinois method.
+    Each root ``w`` gives ``q' = q(w, z)* q_T = (a', v')`` and ``delta = 2 atan2(|v'|, a')``
+    (8.22), (8.26); the bracket is complete because ``|w| = delta |p_z| <= delta <= 2 pi``.
+    Sign changes of (8.28) on a grid of ``n_grid`` points per sign are refined by ``n_iter``
+    ITP steps (:func:`_itp`; plain regula falsi, e.g. Illinois, converges only linearly at
+    the kink (8.28) has where ``v' = 0``).
+
+    The rates ``(A cos(w t + w0), A sin(w t + w0), 0)`` (8.18) define the maneuver, and
+    ``delta`` is reported as ``sqrt(w^2 + A^2)`` (8.20), so the reported maneuver has no rate
+    about ``r_hat`` by construction. ``w0 = atan2(c', b')`` (8.30) in every quadrant; ``A``
+    from whichever of two equivalent forms is well conditioned at the root:
+
+    * ``A = sqrt(delta^2 - w^2)`` (8.29), which keeps ``p_z = -w/delta`` (8.19) exact. The
+      left side of (8.28) is ``f = |v'| (w + delta p_z)`` with ``p`` the axis of ``q'``, so at
+      an inexact root this ``p_z`` is off by ``f / (|v'| delta)`` and the end, ``q'`` scaled
+      by ``sin(delta/2) = |v'|``, misses by about ``|f| / A``. It is the only form on the
+      degenerate family ``v' = 0, a' = -1`` (``q_T`` a rotation about ``r_hat``): there
+      ``q' = -1`` for *every* axis, ``delta = 2 pi``, ``p_z = -w / (2 pi)``,
+      ``A = sqrt(4 pi^2 - w^2)`` and ``w0`` is free (0 is reported). Near it ``|v'|`` is
+      small and the axis of ``q'`` (below) carries errors ``~ 1e-16 / |v'|``.
+    * ``A = delta |(b', c')| / |v'|`` (the axis ``p = v'/|v'|`` of ``q'``), whose end misses
+      by about ``|f| / |v'|``; used where ``A <= |v'|`` (near rest, ``A -> 0``), where the
+      square root above loses accuracy.
 
     Returns
     -------
     dict
-        ``omega, delta, A, omega0, sign`` of shape (..., 2 * (n_grid - 1)) with
-        NaN where a grid interval holds no root, and ``constraint_residual``
-        ``|w + delta p_z|`` (the rate about ``r_hat``, zero for an exact root).
+        ``omega, delta, A, omega0, sign`` of shape (..., 2 * (n_grid - 1)) with NaN where a
+        grid interval holds no root; ``target_error``, the geodesic distance (rad) from the
+        end of the reported maneuver (:func:`compose_one_move`) to ``sign * q_T``; and
+        ``constraint_residual`` ``|w + delta p_z|``, the reported maneuver's rate about
+        ``r_hat`` (rounding level).
     """
     qT = np.asarray(q_rel, dtype=float)
     batch = qT.shape[:-1]
@@ -280,51 +357,57 @@ def one_move_candidates(q_rel: ArrayLike, n_grid: int = 64, n_iter: int = 45) ->
     idx = np.nonzero(has)
     ql = np.broadcast_to(qs[..., None, :], has.shape + (4,))[idx]
     k = idx[-1]
-    l, h, fl, fh = grid[k], grid[k + 1], lo_f[idx], f[..., 1:][idx]
-    # Illinois (modified regula falsi) keeps a bracket and converges superlinearly.
-    for _ in range(n_iter):
-        with np.errstate(invalid="ignore", divide="ignore"):
-            m = h - fh * (h - l) / (fh - fl)
-        m = np.where(np.isfinite(m) & (m > np.minimum(l, h)) & (m < np.maximum(l, h)), m, 0.5 * (l + h))
-        fm = one_move_residual(ql, m)
-        keep = np.sign(fm) == np.sign(fh)
-        l, fl = np.where(keep, l, h), np.where(keep, 0.5 * fl, fh)
-        h, fh = m, fm
-    w = np.where(lo_f[idx] == 0.0, grid[k], h)
+    lo, hi, flo, fhi = grid[k], grid[k + 1], lo_f[idx], f[..., 1:][idx]
+    on_grid = flo == 0.0  # a root on the grid point: w is set to it below
+    flo, fhi = np.where(on_grid, -1.0, flo), np.where(on_grid, 1.0, fhi)
+    lo, hi, flo, fhi = _itp(ql, lo, hi, flo, fhi, grid[1] - grid[0], n_iter)
+    w = np.where(np.abs(flo) <= np.abs(fhi), lo, hi)
+    w = np.where(on_grid, grid[k], w)
     ap, bp, cp, dp = _primed(ql, w)
     v = np.sqrt(bp * bp + cp * cp + dp * dp)
     delta = 2.0 * np.arctan2(v, ap)
     with np.errstate(invalid="ignore", divide="ignore"):
-        scale = np.where(v > 0.0, delta / v, 0.0)
-    out = {key: np.full(has.shape, np.nan) for key in ("omega", "delta", "A", "omega0", "sign", "constraint_residual")}
+        A_axis = np.where(v > 0.0, np.hypot(bp, cp) * delta / v, 0.0)
+    A_root = np.sqrt(np.maximum(delta * delta - w * w, 0.0))
+    A = np.where(A_root > v, A_root, A_axis)
+    w0 = np.arctan2(cp, bp)
+    delta = np.hypot(w, A)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p_z = np.where(delta > 0.0, -w / np.hypot(A, w), 0.0)  # as compose_one_move normalises p
+    out = {key: np.full(has.shape, np.nan)
+           for key in ("omega", "delta", "A", "omega0", "sign", "target_error", "constraint_residual")}
     out["omega"][idx] = w
     out["delta"][idx] = delta
-    out["A"][idx] = np.hypot(bp, cp) * scale
-    out["omega0"][idx] = np.arctan2(cp, bp)
+    out["A"][idx] = A
+    out["omega0"][idx] = w0
     out["sign"][idx] = np.where(idx[-2] == 0, 1.0, -1.0)
-    out["constraint_residual"][idx] = np.abs(w + dp * scale)
+    out["target_error"][idx] = quat_distance(compose_one_move(w, delta, A, w0), ql)
+    out["constraint_residual"][idx] = np.abs(w + delta * p_z)
     return {key: val.reshape(batch + (-1,)) for key, val in out.items()}
 
 
 def one_move_parameters(q_start: ArrayLike, q_target: ArrayLike, r_hat: ArrayLike = _Z,
-                        n_grid: int = 64) -> dict[str, FloatArray]:
+                        n_grid: int = 64, reach_tol: float = 1e-9) -> dict[str, FloatArray]:
     """The one-move maneuver of smallest total rotation ``A`` (sec. 8.5), batched.
 
     ``A`` is the constant speed ``|omega(t)|`` over the unit duration, i.e. the
-    total rotation angle of the path. Returns ``omega, delta, A, omega0, sign``
-    (``sign`` of ``q_T`` used: the maneuver reaches ``sign * q_T``, the same
-    rotation), ``constraint_residual`` and ``converged`` (a root was found), each
-    of the batch shape.
+    total rotation angle of the path. A root of (8.28) is kept when its maneuver
+    reaches ``sign * q_T`` to ``reach_tol`` rad (``target_error``); this drops the
+    points where (8.28) vanishes without a maneuver: ``q' = +1`` (``delta = 0``)
+    at ``w != 0``, which would need ``|w| <= delta``. Ties of ``A`` go to the
+    smallest ``delta``: for ``q_T = +-1`` (8.28) vanishes for every ``w``, each root
+    a rest ``A = 0`` written as ``q(w, z) q(|w|, -+z) = 1``. Returns ``omega, delta,
+    A, omega0, sign`` (``sign`` of ``q_T`` used: the maneuver reaches ``sign * q_T``,
+    the same rotation), ``target_error``, ``constraint_residual`` and ``converged``
+    (a root was kept), each of the batch shape.
     """
     qT = relative_rotation(q_start, q_target, r_hat)
     cand = one_move_candidates(qT, n_grid=n_grid)
-    # A candidate whose rate about r_hat is not zero is not a maneuver: the degenerate
-    # "full turn" root of q_T = -1 (delta = 2 pi about an undefined axis, A = 0) is one.
-    valid = ~np.isnan(cand["A"]) & (cand["constraint_residual"] <= 1e-9 * np.maximum(1.0, cand["delta"]))
-    A = np.where(valid, cand["A"], np.inf)
-    best = np.argmin(A, axis=-1)[..., None]
+    A = np.where(cand["target_error"] <= reach_tol, cand["A"], np.inf)
+    tied = A == np.min(A, axis=-1, keepdims=True)
+    best = np.argmin(np.where(tied, cand["delta"], np.inf), axis=-1)[..., None]
     out = {key: np.take_along_axis(val, best, axis=-1)[..., 0] for key, val in cand.items()}
-    out["converged"] = np.isfinite(out["A"])
+    out["converged"] = np.isfinite(np.take_along_axis(A, best, axis=-1)[..., 0])
     return out
 
 
