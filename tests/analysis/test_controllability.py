@@ -89,3 +89,18 @@ def test_sweep_fig_5_5_small_grid():
     assert np.all(np.sign(sw["det_M"][reg]) == sm) and np.all(np.sign(sw["det_L_smooth"][reg]) == sl)
     # the singular surface det M = 0 does cut the box (both signs occur)
     assert np.any(sw["det_M"] > 0) and np.any(sw["det_M"] < 0)
+
+
+def test_exactly_singular_rows_give_nan_not_a_failed_batch():
+    """A grid pose where M is exactly singular must not abort a whole sweep (its fields are NaN)."""
+    from parakin.analysis.controllability import _solve_or_nan
+
+    rng = np.random.default_rng(3)
+    M = rng.normal(size=(4, 6, 6)) + 1e-20j * rng.normal(size=(4, 6, 6))
+    M[2] = 0.0
+    M[2, 0, 0] = 1.0  # rank 1
+    rhs = rng.normal(size=(4, 6, 3)).astype(complex)
+    out = _solve_or_nan(M, rhs)
+    assert np.all(np.isnan(out[2]))
+    for k in (0, 1, 3):
+        assert np.allclose(M[k] @ out[k], rhs[k], atol=1e-12)

@@ -229,6 +229,17 @@ def _exp_and_left_jacobian(eta: Array) -> tuple[Array, Array]:
     return R, H
 
 
+def _solve_or_nan(M: Array, rhs: Array) -> Array:
+    """``M^-1 rhs`` batched; rows whose ``M`` is exactly singular give NaN instead of failing the batch."""
+    try:
+        return np.linalg.solve(M, rhs)
+    except np.linalg.LinAlgError:
+        singular = np.linalg.matrix_rank(M.real if np.iscomplexobj(M) else M) < M.shape[-1]
+        safe = np.where(singular[..., None, None], np.eye(M.shape[-1]), M)
+        out = np.linalg.solve(safe, rhs)
+        return np.where(singular[..., None, None], np.nan, out)
+
+
 def nspu_local_fields(robot: Any, R_ref: ArrayLike, smooth: bool = False) -> Fields:
     """The fields ``v_1, v_2, v_3`` of thesis eqs. (5.30)-(5.31) on ``x = (p, eta)``, ``R = exp(eta) R_ref``.
 
@@ -245,7 +256,7 @@ def nspu_local_fields(robot: Any, R_ref: ArrayLike, smooth: bool = False) -> Fie
         M = robot.kinematic_matrix(x[..., :3], R)
         rhs = np.zeros(M.shape[:-2] + (6, 3), dtype=M.dtype)
         rhs[..., :3, :] = np.eye(3)
-        twist = np.linalg.solve(M, rhs)
+        twist = _solve_or_nan(M, rhs)
         if smooth:
             # adj(M) = det(M) M^-1, exact and analytic wherever M is invertible.
             twist = np.linalg.det(M)[..., None, None] * twist

@@ -15,6 +15,7 @@ from typing import Any, Callable, NoReturn
 import numpy as np
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from parakin import __version__
 from parakin.model.errors import InputError
@@ -28,7 +29,8 @@ EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
 
 def fail_input(message: str) -> NoReturn:
     """Report bad input on stderr and exit 2."""
-    stderr.print(f"[bold red]error:[/] {message}", highlight=False, markup=True, soft_wrap=True)
+    # The message is text, not markup: "parakin[dask]" or "[x, y]" must print as written.
+    stderr.print(f"[bold red]error:[/] {escape(str(message))}", highlight=False, markup=True, soft_wrap=True)
     raise typer.Exit(EXIT_INPUT)
 
 

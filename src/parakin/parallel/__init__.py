@@ -1,18 +1,33 @@
-"""One executor interface for batched work: serial or local threads (Dask later).
+"""One executor interface for batched work: serial, local threads or processes, or a Dask cluster.
 
 numpy's element-wise kernels and its LAPACK-backed batched linear algebra
-release the GIL, so chunks of a batch run concurrently in threads without the
-cost of pickling arrays to processes. Results come back in input order.
+release the GIL, so chunks of a large batch run concurrently in threads without
+the cost of pickling arrays to processes (:class:`ThreadExecutor`). Work made of
+many small numpy calls keeps the GIL and needs processes
+(:class:`ProcessExecutor`) or the workers of a Dask cluster
+(:class:`~parakin.parallel.cluster.DaskExecutor`, optional dependency
+``parakin[dask]``, imported only when used). Every executor yields results in
+input order, one at a time, so callers can report progress.
+Executors are passed explicitly (no global backend): e.g. ``parakin roadmap
+--scheduler`` hands a :class:`DaskExecutor` to
+:func:`parakin.planning.brrps_cli.roadmap_payload`.
 """
 
 from __future__ import annotations
 
 import os
-from concurrent.futures import ThreadPoolExecutor
-from typing import Callable, Iterable, Iterator, Protocol, TypeVar
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from typing import Any, Callable, Iterable, Iterator, Protocol, TypeVar
+
+from parakin.parallel.cluster import LOCAL, DaskExecutor, dask_executor
 
 T = TypeVar("T")
 R = TypeVar("R")
+
+__all__ = [
+    "LOCAL", "DaskExecutor", "Executor", "ProcessExecutor", "SerialExecutor", "ThreadExecutor", "chunks",
+    "dask_executor", "default_workers", "executor_for",
+]
 
 
 class Executor(Protocol):
@@ -41,6 +56,22 @@ class ThreadExecutor:
             yield from pool.map(func, items)
         finally:
             pool.shutdown(wait=True)
+
+
+class ProcessExecutor:
+    """Runs items on ``workers`` local processes; results in input order.
+
+    ``func`` and the items must pickle (``func`` defined at module level).
+    """
+
+    def __init__(self, workers: int):
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        self.workers = workers
+
+    def map(self, func: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        with ProcessPoolExecutor(max_workers=self.workers) as pool:
+            yield from pool.map(func, items)
 
 
 def default_workers() -> int:

@@ -30,6 +30,7 @@ from parakin.fileio import atomic_path
 from parakin.geometry.pose import TaskSpace
 from parakin.model.errors import InputError
 from parakin.model.poses import parse_pose
+from parakin.parallel import Executor
 from parakin.planning.maneuvers import REASONS, best_via_pose
 from parakin.planning.registry import PlanOutcome, PlanRequest, register_planner
 from parakin.planning.roadmap import (
@@ -84,6 +85,20 @@ def _maneuver_json(leg: Leg) -> dict[str, Any]:
     }
 
 
+def load_roadmap_option(robot: Any, path: Path, option: str) -> Roadmap:
+    """The roadmap file given to ``option`` (``--roadmap``, ``--resume``); ``InputError`` naming the
+    option when it is missing, not a roadmap, or one of another robot."""
+    if not path.is_file():
+        raise InputError(f"{option} {path}: no such file")
+    try:
+        roadmap = Roadmap.load(path)
+    except ValueError as exc:
+        raise InputError(f"{option} {path}: {exc}") from exc
+    if roadmap.robot_name != robot.name:
+        raise InputError(f"{option} {path}: a roadmap of {roadmap.robot_name}, not {robot.name}")
+    return roadmap
+
+
 def plan_nbrrps(robot: Any, request: PlanRequest) -> PlanOutcome:
     """Plan an nbRRPS motion from ``request.start`` to ``request.goal`` (SE(3) poses, JSON) and verify it.
 
@@ -128,12 +143,7 @@ def plan_nbrrps(robot: Any, request: PlanRequest) -> PlanOutcome:
     if not legs and method in (None, "roadmap"):
         payload["method"] = "roadmap"
         if roadmap_file is not None:
-            try:
-                roadmap = Roadmap.load(roadmap_file)
-            except ValueError as exc:
-                raise InputError(f"--roadmap: {exc}") from exc
-            if roadmap.robot_name != robot.name:
-                raise InputError(f"--roadmap {roadmap_file}: a roadmap of {roadmap.robot_name}, not {robot.name}")
+            roadmap = load_roadmap_option(robot, roadmap_file, "--roadmap")
             source = str(roadmap_file)
         else:
             roadmap = build_roadmap(robot, samples, seed=seed)
@@ -180,7 +190,8 @@ def plan_nbrrps(robot: Any, request: PlanRequest) -> PlanOutcome:
 
 def roadmap_payload(robot: Any, samples: int, seed: int = 0, *, workers: int | None = 1,
                     output: str | Path | None = None, plot: str | Path | None = None,
-                    progress: Any = None) -> dict[str, Any]:
+                    progress: Any = None, executor: Executor | None = None,
+                    resume: str | Path | None = None) -> dict[str, Any]:
     """Build a roadmap (Alg. 3.2) and return the payload of a ``parakin roadmap`` command.
 
     Keys: ``status`` (``"ok"``), ``samples``, ``seed``, ``workers``, ``options`` (the
@@ -188,7 +199,10 @@ def roadmap_payload(robot: Any, samples: int, seed: int = 0, *, workers: int | N
     Table 3.2 rows), ``rates`` (:func:`parakin.planning.roadmap.rates` of ours and of the
     thesis' Table 3.2: ``{"parakin": ..., "thesis": ...}``), ``seconds`` (build time) and,
     when written, ``files`` (``"roadmap"``: the ``.npz``, ``"plot"``: the figure).
-    ``output`` is also the checkpoint of the direct stage. ``InputError`` for bad values.
+    ``output`` is also the checkpoint of the direct stage. ``executor`` (e.g. a
+    :class:`parakin.parallel.DaskExecutor`) replaces the one chosen from ``workers``;
+    ``resume`` is a roadmap file (a checkpoint) of the same robot and options to
+    continue from. ``InputError`` for bad values.
     """
     import time
 
@@ -200,9 +214,15 @@ def roadmap_payload(robot: Any, samples: int, seed: int = 0, *, workers: int | N
         raise InputError(f"--workers must be a positive integer, got {workers!r}")
     if plot is not None and Path(plot).suffix.lower() not in PLOT_SUFFIXES:
         raise InputError(f"--plot {plot}: the extension must be one of {', '.join(PLOT_SUFFIXES)}")
+    previous = None if resume is None else load_roadmap_option(robot, Path(resume), "--resume")
     t0 = time.perf_counter()
-    rm = build_roadmap(robot, samples, seed=seed, executor=executor_for_workers(workers), progress=progress,
-                       checkpoint=output)
+    try:
+        rm = build_roadmap(robot, samples, seed=seed, executor=executor or executor_for_workers(workers),
+                           progress=progress, checkpoint=output, resume=previous)
+    except ValueError as exc:
+        if previous is None:
+            raise
+        raise InputError(f"--resume {resume}: {exc}") from exc
     seconds = time.perf_counter() - t0
     stats = rm.statistics()
     payload: dict[str, Any] = {"status": "ok", "samples": samples, "seed": seed, "workers": workers,

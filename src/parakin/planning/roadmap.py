@@ -34,10 +34,9 @@ angle``) within the thresholds, and to each other directly; Dijkstra
 from __future__ import annotations
 
 import json
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any, Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -48,7 +47,9 @@ from parakin.fileio import atomic_path
 from parakin.geometry.euler import matrix_to_rpy, rpy_to_matrix
 from parakin.geometry.pose import Pose
 from parakin.geometry.rotations import matrix_to_quat, quat_to_matrix, slerp, so3_log
-from parakin.parallel import Executor, SerialExecutor, chunks
+from parakin.parallel import (  # noqa: F401  (ProcessExecutor: re-exported)
+    Executor, ProcessExecutor, SerialExecutor, chunks, default_workers,
+)
 from parakin.planning.maneuvers import REASONS, evaluate_maneuvers
 from parakin.robots.brrps import NBRRPS, _pose_distance_h
 
@@ -105,24 +106,8 @@ def rates(statistics: dict[str, int]) -> dict[str, float | None]:
 COMPARABLE = ("random_configurations", "possible_direct_connections")
 
 
-class ProcessExecutor:
-    """Runs items on ``workers`` processes (numpy's many small kernels keep the GIL, so threads
-    do not speed up maneuver evaluation); results in input order."""
-
-    def __init__(self, workers: int):
-        if workers < 1:
-            raise ValueError(f"workers must be >= 1, got {workers}")
-        self.workers = workers
-
-    def map(self, func: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
-        with ProcessPoolExecutor(max_workers=self.workers) as pool:
-            yield from pool.map(func, items)
-
-
 def executor_for_workers(workers: int | None) -> Executor:
     """Serial for one worker, processes otherwise (``None``: all cores)."""
-    from parakin.parallel import default_workers
-
     workers = default_workers() if workers is None else workers
     return SerialExecutor() if workers == 1 else ProcessExecutor(workers)
 
@@ -231,9 +216,16 @@ def _connect_chunk(args: tuple) -> Connections:
 
 
 def auto_chunk(count: int, executor: Executor | None) -> int:
-    """Chunk size: large batches amortise numpy's per-call cost; two chunks per worker balance the load."""
+    """Chunk size: one chunk per worker, at most 250 pairs.
+
+    A call of :func:`evaluate_maneuvers` has a large fixed cost (its Newton and
+    tracking loops run per call, not per pair: measured, about 50 times the cost of one more pair
+    in a batch), so small builds split into as few chunks as there are workers; the
+    cap keeps memory bounded and gives large builds many chunks to balance and to
+    report progress with.
+    """
     workers = int(getattr(executor, "workers", 1))
-    return int(np.clip(np.ceil(count / (2 * workers)) if workers > 1 else count, 1, 250))
+    return int(np.clip(np.ceil(count / max(workers, 1)), 1, 250))
 
 
 def connect(robot: NBRRPS, nodes: Pose, pairs: NDArray[np.int_], *, steps: int = 16, chunk: int | None = None,
