@@ -10,7 +10,7 @@ import numpy as np
 from parakin.analysis.singularity import singularity_measures
 from parakin.geometry.pose import Pose
 from parakin.geometry.rotations import so3_exp
-from parakin.parallel import SerialExecutor, ThreadExecutor, chunks, default_workers
+from parakin.parallel import ProcessExecutor, SerialExecutor, chunks, default_workers
 from parakin.robots import load_robot
 
 
@@ -47,22 +47,31 @@ def _poses(robot, n, seed=0):
     return positions, rpys
 
 
-def run(quick: bool = False) -> list[dict[str, str]]:
+def evaluate(item):
+    """IK + Jacobian + 1/cond of one chunk of poses (module level: it runs in worker processes)."""
     from parakin.geometry.euler import rpy_to_matrix
 
+    robot, positions, rpys = item
+    pose = Pose(positions, rpy_to_matrix(rpys))
+    ik = robot.inverse_kinematics(pose)
+    return singularity_measures(robot, pose, ik=ik).inverse_condition  # Jacobian + extreme singular values
+
+
+def run(quick: bool = False) -> list[dict[str, str]]:
     robot = load_robot("hexapod")
     n = 20_000 if quick else 1_000_000
     positions, rpys = _poses(robot, n)
-    def evaluate(part):
-        pose = Pose(positions[part], rpy_to_matrix(rpys[part]))
-        ik = robot.inverse_kinematics(pose)
-        return singularity_measures(robot, pose, ik=ik).inverse_condition  # Jacobian + SVD
+
+    def items(size):
+        return ((robot, positions[part], rpys[part]) for part in chunks(n, size))
 
     t0 = time.perf_counter()
-    list(SerialExecutor().map(evaluate, chunks(n, 20_000)))
+    list(SerialExecutor().map(evaluate, items(20_000)))
     serial = n / (time.perf_counter() - t0)
+    # What parakin.parallel.executor_for(None) gives a sweep: one process per core (threads do not
+    # scale: the batched LAPACK calls keep the GIL). Includes starting the pool and pickling chunks.
     t0 = time.perf_counter()
-    list(ThreadExecutor().map(evaluate, chunks(n, 20_000)))
+    list(ProcessExecutor(default_workers()).map(evaluate, items(20_000)))
     batched = n / (time.perf_counter() - t0)
 
     n_loop = 2_000 if quick else 20_000
@@ -88,7 +97,7 @@ def run(quick: bool = False) -> list[dict[str, str]]:
 
     return [
         {
-            "benchmark": f"hexapod IK + Jacobian + 1/cond, {n:.0e} poses (batched, {default_workers()} threads)",
+            "benchmark": f"hexapod IK + Jacobian + 1/cond, {n:.0e} poses (batched, {default_workers()} processes)",
             "parakin": f"{batched:.3g} poses/s",
             "baseline": f"{loop:.3g} poses/s (per-pose Python loop, {n_loop} poses)",
             "ratio": f"{batched / loop:.0f}x",
@@ -96,7 +105,7 @@ def run(quick: bool = False) -> list[dict[str, str]]:
             "met": "yes" if batched / loop >= 100 and batched >= 2e5 else "no",
         },
         {
-            "benchmark": "same, batched on one thread",
+            "benchmark": "same, batched in one process",
             "parakin": f"{serial:.3g} poses/s",
             "baseline": f"{loop:.3g} poses/s",
             "ratio": f"{serial / loop:.0f}x",

@@ -41,6 +41,8 @@ def load(path: Path):
     spec = importlib.util.spec_from_file_location(path.stem, path)
     module = importlib.util.module_from_spec(spec)
     assert spec.loader is not None
+    # Registered under its name so that its functions pickle for worker processes.
+    sys.modules[path.stem] = module
     spec.loader.exec_module(module)
     return module
 

@@ -212,15 +212,17 @@ def _benchmark_instance(index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return a[index], b[index], _ik(p[index], q[index], a[index], b[index])
 
 
-def test_path_jump_is_caught_by_re_tracking() -> None:
-    """Deliverable 3: on this instance two of the 40 paths end, regular, at the same solution.
+def test_missing_solution_is_recovered_by_re_tracking() -> None:
+    """Deliverable 3: on this instance one of the 40 paths fails (39 found); re-tracking through a
+    random intermediate instance recovers the 40th.
 
-    No path fails, so only the count of distinct solutions reveals it (39 < 40);
-    re-tracking through a random intermediate instance recovers the 40th.
+    (Instance 61, where the former RK4 tracker let two paths end silently at one regular
+    solution, is solved in one pass by the series predictor; a silent jump and a failed path
+    are caught by the same count of distinct regular solutions.)
     """
-    a, b, lengths = _benchmark_instance(61)
+    a, b, lengths = _benchmark_instance(51)
     once = forward_kinematics_all(a, b, lengths, max_retracks=0)
-    assert once.paths_failed == 0 and once.count == 39 and not once.complete
+    assert once.paths_failed == 1 and once.count == 39 and not once.complete
     sol = forward_kinematics_all(a, b, lengths)
     assert sol.count == 40 and sol.complete and sol.passes == 2 and sol.paths_at_infinity == 0
     _check_independent_ik(sol, a, b, lengths, 1e-9)

@@ -158,3 +158,125 @@ def test_step_underflow_is_a_failure_not_a_wrong_answer() -> None:
     hom = total_degree_homotopy(_circle_hyperbola, [2, 2], GAMMA)
     res = track_paths(hom, total_degree_start([2, 2]), TrackerOptions(max_steps=2))
     assert not np.any(res.status == REGULAR)
+
+
+# --------------------------------------------------------------------------- series predictor (issue #9, speed)
+
+
+def _study_homotopy(batch: bool = False):
+    """Parameter homotopy from the shipped 6-6 start system to a random real robot, and its start solutions."""
+    from parakin.solvers.start_systems import load_start_system
+    from parakin.solvers.study import StudyHomotopy
+
+    rng = np.random.default_rng(12)
+    a, b = rng.uniform(-1, 1, (6, 3)), rng.uniform(-0.6, 0.6, (6, 3))
+    target = (a + 0j, b + 0j, rng.uniform(0.5, 2.0, 6) + 0j)
+    st = load_start_system("6-6")
+    n = st.solutions.shape[0]
+    if batch:  # the many-instance code path, two copies of the instance
+        target = tuple(np.stack([v, v]) for v in target)
+        return StudyHomotopy(st.parameters, target, st.patch, GAMMA, instance=np.zeros(n, dtype=int)), st.solutions
+    return StudyHomotopy(st.parameters, target, st.patch, GAMMA), st.solutions
+
+
+@pytest.mark.parametrize("batch", [False, True])
+def test_study_system_and_values_match_evaluate(batch: bool) -> None:
+    hom, x0 = _study_homotopy(batch)
+    rng = np.random.default_rng(3)
+    x = x0 + 0.1 * (rng.normal(size=x0.shape) + 1j * rng.normal(size=x0.shape))
+    t = rng.uniform(0, 1, x.shape[0])
+    paths = np.arange(x.shape[0])
+    H, Hx, _ = hom.evaluate(x, t, paths)
+    Hs, Hxs = hom.system(x, t, paths)
+    np.testing.assert_allclose(Hs, H, atol=1e-11)
+    np.testing.assert_allclose(Hxs, Hx, atol=1e-11)
+    np.testing.assert_allclose(hom.values(x, t, paths), H, atol=1e-11)
+
+
+@pytest.mark.parametrize("batch", [False, True])
+def test_study_series_predictor_has_its_order(batch: bool) -> None:
+    """Error of the Pade predictor against the path (Newton from the prediction) ~ h^(p + 1).
+
+    Also: its first-order term is the tangent ``-H_x^{-1} H_t`` of the Davidenko equation.
+    """
+    from parakin.solvers.homotopy import batched_inv
+
+    hom, x0 = _study_homotopy(batch)
+    m = x0.shape[0]
+    paths, t0 = np.arange(m), np.full(m, 0.0)
+    _, Hx, Ht = hom.evaluate(x0, t0, paths)
+    Ji = batched_inv(Hx)
+    tangent = -np.linalg.solve(Hx, Ht[..., None])[..., 0]
+    for p in (2, 3, 4):
+        hom.order = p
+        radius, extrapolate = hom.predict(x0, t0, paths, Ji)
+        assert np.all(radius > 0)
+        errors = []
+        for h in (0.02, 0.01):
+            xp = extrapolate(t0 + h)
+            x_true, last, _ = newton(hom.evaluate, xp, t0 + h, 8, paths)
+            assert np.all(last < 1e-12)
+            errors.append(np.median(np.linalg.norm(xp - x_true, axis=1)))
+        ratio = errors[0] / errors[1]
+        assert 0.6 * 2 ** (p + 1) < ratio < 1.6 * 2 ** (p + 1), (p, errors)
+    h = 1e-6
+    np.testing.assert_allclose((extrapolate(t0 + h) - x0) / h, tangent, atol=1e-4 * np.max(np.abs(tangent)))
+
+
+def test_series_tracker_finds_the_same_endpoints_as_rk4() -> None:
+    """All 40 paths to a random real robot, with the Pade predictor and with RK4: same 40 regular endpoints."""
+    hom, x0 = _study_homotopy()
+    calls = {"rk4": 0, "series": 0}
+
+    def counted(fn, key):
+        def wrapper(*args):
+            calls[key] += 1
+            return fn(*args)
+
+        return wrapper
+
+    rk4 = track_paths(counted(hom.evaluate, "rk4"), x0)
+
+    class Counted:
+        order = hom.order
+        predict = hom.predict
+        system = staticmethod(counted(hom.system, "series"))
+        values = staticmethod(counted(hom.values, "series"))
+
+    series = track_paths(counted(hom.evaluate, "series"), x0, predictor=Counted())
+    assert np.all(series.status == REGULAR) and np.all(rk4.status == REGULAR)
+    assert len(distinct_points(series.x, 1e-8)) == 40
+    # Endpoint of path i is the same solution for both trackers (no path jumped in either).
+    scale = 1.0 + np.linalg.norm(rk4.x, axis=1)
+    np.testing.assert_array_less(np.linalg.norm(series.x - rk4.x, axis=1) / scale, 1e-10)
+    assert np.all(series.residual < 1e-11)
+    # Two evaluations per step instead of seven: less than half the evaluations in all (the
+    # series takes more, smaller steps than RK4, each of them far cheaper).
+    assert calls["series"] < 0.5 * calls["rk4"], calls
+
+
+def test_series_tracker_step_underflow_is_a_failure() -> None:
+    hom, x0 = _study_homotopy()
+    res = track_paths(hom.evaluate, x0, TrackerOptions(max_steps=2), predictor=hom)
+    assert not np.any(res.status == REGULAR)
+
+
+def test_batched_inv_marks_singular_matrices() -> None:
+    from parakin.solvers.homotopy import batched_inv
+
+    rng = np.random.default_rng(0)
+    A = rng.normal(size=(3, 4, 4)) + 1j * rng.normal(size=(3, 4, 4))
+    A[1, :, 2] = 0.0  # exactly singular: a zero pivot
+    inv = batched_inv(A)
+    assert np.all(np.isnan(inv[1]))
+    for i in (0, 2):
+        np.testing.assert_allclose(inv[i] @ A[i], np.eye(4), atol=1e-12)
+
+
+def test_newton_early_stop_keeps_the_root() -> None:
+    hom = total_degree_homotopy(_circle_hyperbola, [2, 2], GAMMA)
+    x0 = np.array([[1.1, 1.9], [2.05, 0.97]], dtype=complex)
+    full, last_full, _ = newton(hom, x0, np.ones(2), 12)
+    early, last_early, _ = newton(hom, x0, np.ones(2), 12, stop=1e-10)
+    np.testing.assert_allclose(early, full, atol=1e-14)
+    assert np.all(last_early < 1e-10)

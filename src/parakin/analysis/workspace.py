@@ -32,7 +32,7 @@ from parakin.analysis.singularity import singularity_measures
 from parakin.fileio import atomic_path
 from parakin.geometry.euler import rpy_to_matrix
 from parakin.geometry.pose import Pose, TaskSpace
-from parakin.parallel import chunks, executor_for
+from parakin.parallel import SerialExecutor, chunks, executor_for
 
 Progress = Callable[[int, int], None]
 FloatArray = NDArray[np.float64]
@@ -139,6 +139,17 @@ class WorkspaceResult:
         return Path(path)
 
 
+def _evaluate_chunk(item: tuple[Any, Pose, float, float | None]) -> tuple[dict[str, NDArray[np.bool_]], FloatArray]:
+    """One chunk of a sweep (module level, so that worker processes can run it)."""
+    robot, pose, singularity_threshold, characteristic_length = item
+    ik = robot.inverse_kinematics(pose)
+    checks = {"reachable": ik.reachable, **robot.limit_checks(pose, ik)}
+    ic = singularity_measures(robot, pose, characteristic_length, ik).inverse_condition
+    ic = np.where(ik.reachable, np.nan_to_num(ic, nan=0.0), 0.0)
+    checks["singularity"] = ic >= singularity_threshold
+    return checks, ic
+
+
 def _sweep(
     robot: Any,
     poses: Callable[[slice], Pose],
@@ -150,18 +161,15 @@ def _sweep(
     progress: Progress | None,
     workers: int | None,
 ) -> tuple[dict[str, NDArray[np.bool_]], FloatArray]:
-    def evaluate(part: slice) -> tuple[slice, dict[str, NDArray[np.bool_]], FloatArray]:
-        pose = poses(part)
-        ik = robot.inverse_kinematics(pose)
-        checks = {"reachable": ik.reachable, **robot.limit_checks(pose, ik)}
-        ic = singularity_measures(robot, pose, characteristic_length, ik).inverse_condition
-        ic = np.where(ik.reachable, np.nan_to_num(ic, nan=0.0), 0.0)
-        checks["singularity"] = ic >= singularity_threshold
-        return part, checks, ic
-
+    """Evaluate the grid in chunks of ``chunk`` poses, on :func:`parakin.parallel.executor_for` ``(workers)``
+    (worker processes when there is more than one chunk: numpy's small batched LAPACK calls keep
+    the GIL, so threads do not scale)."""
+    parts = chunks(total, chunk)
+    executor = executor_for(workers) if len(parts) > 1 else SerialExecutor()
+    items = ((robot, poses(part), singularity_threshold, characteristic_length) for part in parts)
     masks: dict[str, NDArray[np.bool_]] = {}
     inverse_condition = np.empty(total)
-    for part, checks, ic in executor_for(workers).map(evaluate, chunks(total, chunk)):
+    for part, (checks, ic) in zip(parts, executor.map(_evaluate_chunk, items)):
         inverse_condition[part] = ic
         for name, value in checks.items():
             masks.setdefault(name, np.empty(total, dtype=bool))[part] = value

@@ -83,8 +83,16 @@ def default_workers() -> int:
 
 
 def executor_for(workers: int | None) -> Executor:
-    """Serial for ``workers == 1``, threads otherwise (``None`` = all cores)."""
-    return SerialExecutor() if workers == 1 else ThreadExecutor(workers)
+    """Serial for ``workers == 1``, processes otherwise (``None`` = all cores).
+
+    Processes, not threads: measured on the hexapod sweep (IK + Jacobian + 1/cond,
+    2 cores), threads gave 1.0-1.1x and processes 1.6x over serial; the batched
+    6x6 LAPACK calls and the many small numpy calls keep the GIL. The function
+    and the items must pickle.
+    """
+    if workers == 1:
+        return SerialExecutor()
+    return ProcessExecutor(default_workers() if workers is None else workers)
 
 
 def chunks(total: int, size: int) -> list[slice]:

@@ -233,7 +233,7 @@ def _track(
         gamma = np.exp(2j * np.pi * rng.uniform())
         sub = inst[alive] if nb > 1 else None
         hom = StudyHomotopy(src, dst, start.patch, gamma, instance=sub)
-        res = track_paths(hom.evaluate, x[alive], options)
+        res = track_paths(hom.evaluate, x[alive], options, predictor=hom)
         x[alive] = res.x
         status[alive] = res.status
         t_end[alive] = res.t

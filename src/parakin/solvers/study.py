@@ -35,6 +35,7 @@ their own start systems. Canonical leg orders:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -400,6 +401,14 @@ class StudyHomotopy:
     gamma : complex
     instance : array_like of int, shape (npaths,), optional
         Instance of each tracked path (required with a batch axis).
+    predictor_order : int
+        Number ``p >= 2`` of Taylor coefficients of the paths computed at each step
+        by :meth:`predict` (the [p-1/1] Pade predictor).
+
+    The object is also a :class:`~parakin.solvers.homotopy.PathPredictor`
+    (:meth:`predict`, :meth:`system`, :meth:`values`): passed as
+    ``track_paths(hom.evaluate, x0, predictor=hom)`` it replaces the RK4
+    predictor (four evaluations per step) by the exact series of the path.
     """
 
     def __init__(
@@ -409,6 +418,7 @@ class StudyHomotopy:
         patch: ArrayLike,
         gamma: complex = 1.0,
         instance: ArrayLike | None = None,
+        predictor_order: int = 4,
     ) -> None:
         a0, b0, l0 = (np.asarray(v, dtype=complex) for v in start)
         a1, b1, l1 = (np.asarray(v, dtype=complex) for v in target)
@@ -430,6 +440,9 @@ class StudyHomotopy:
         else:
             self._instance = np.asarray(instance, dtype=np.int64)
         self.gamma = complex(gamma)
+        self.order = int(predictor_order)
+        if self.order < 2:
+            raise ValueError(f"predictor_order must be at least 2, got {predictor_order}")
         # Shared-instance operands: x @ _WT stacks K0 E + 2 G and dK E; w @ _BD stacks K0^T w and dK^T w.
         W0 = _leg_bilinear(self._K0[0]).reshape(24, 8)
         dW = np.concatenate([self._dK[0], np.zeros((6, 4, 4))], axis=-1).reshape(24, 8)
@@ -438,11 +451,180 @@ class StudyHomotopy:
         bd0 = np.einsum("kl,kij->kilj", eye6, self._K0[0]).reshape(24, 24)
         bd1 = np.einsum("kl,kij->kilj", eye6, self._dK[0]).reshape(24, 24)
         self._BD = np.concatenate([bd0, bd1], axis=1)
+        # Operands of :meth:`system`: [w, E] @ _LT = [2 K0^T w - 2 l0^2 E, 2 dK^T w - 2 dl^2 E].
+        LT = np.zeros((28, 48), dtype=complex)
+        LT[:24, :24] = 2.0 * bd0
+        LT[:24, 24:] = 2.0 * bd1
+        eye4 = np.eye(4)
+        LT[24:, :24] = np.concatenate([-2.0 * self._l0[0, k] * eye4 for k in range(6)], axis=1)
+        LT[24:, 24:] = np.concatenate([-2.0 * self._dl[0, k] * eye4 for k in range(6)], axis=1)
+        self._LT = LT
+        self._patch_row = np.concatenate([self._c[0], np.zeros(4)])
+        self._half = np.array([0.5] * 7 + [1.0])
+        self._unit7 = np.array([0.0] * 7 + [1.0])
         diff0, sum0 = a0 - b0, a0 + b0
         self._diff = np.broadcast_to(diff0, (nb, 6, 3))
         self._sum = np.broadcast_to(sum0, (nb, 6, 3))
         self._ddiff = np.broadcast_to(a1 - b1 - diff0, (nb, 6, 3))
         self._dsum = np.broadcast_to(a1 + b1 - sum0, (nb, 6, 3))
+
+    def _leg_operators(
+        self, s: ComplexArray, paths: NDArray[np.int64]
+    ) -> tuple[Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]], ComplexArray, ComplexArray]:
+        """``(apply, l^2(s), dl^2/ds)`` at parameter ``s`` (m,) for a batch of paths.
+
+        ``apply(y)`` gives ``K(s) E + 2 G`` and ``dK E`` (m, 6, 4) for points ``y`` (m, 8).
+        """
+        m = s.shape[0]
+        sc = s[:, None, None]
+        if self._instance is None:
+            WT = self._WT
+
+            def apply(y: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
+                W = np.dot(y, WT).reshape(m, 2, 6, 4)
+                return W[:, 0] + sc * W[:, 1], W[:, 1]
+
+            return apply, self._l0[0] + s[:, None] * self._dl[0], self._dl[0]
+        idx = self._instance[paths]
+        dd, du = self._ddiff[idx], self._dsum[idx]
+        d = self._diff[idx] + sc * dd
+        u = self._sum[idx] + sc * du
+
+        def apply_many(y: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
+            E0, Ev = y[:, None, :1], y[:, None, 1:4]
+            w = np.empty((m, 6, 4), dtype=complex)
+            w[..., 0] = (Ev * d).sum(axis=2)
+            w[..., 1:] = _cross(Ev, u) - E0 * d
+            w += 2.0 * y[:, None, 4:]
+            dKE = np.empty((m, 6, 4), dtype=complex)
+            dKE[..., 0] = (Ev * dd).sum(axis=2)
+            dKE[..., 1:] = _cross(Ev, du) - E0 * dd
+            return w, dKE
+
+        return apply_many, self._l0[idx] + s[:, None] * self._dl[idx], self._dl[idx]
+
+    def predict(
+        self, x: ComplexArray, t: FloatArray, paths: NDArray[np.int64], Hx_inv: ComplexArray
+    ) -> tuple[FloatArray, Callable[[FloatArray], ComplexArray]]:
+        """Taylor-Pade predictor along the paths (``predictor.predict`` of :func:`track_paths`).
+
+        The path ``x(s)`` through ``x = y_0`` at ``s_0 = s(t)`` has the Taylor
+        series ``sum_k y_k sigma^k``, ``sigma = s - s_0``. Writing
+        ``w = sum_k w_k sigma^k`` with ``w_k = K(s_0) E_k + 2 G_k + dK E_{k-1}``
+        (``K`` is linear in ``s``), the coefficient of ``sigma^k`` of every
+        equation is ``H_x y_k`` plus terms in ``y_0 .. y_{k-1}`` only:
+
+            leg:   2 w_0 . dK E_{k-1} + sum_{0<i<k} w_i . w_{k-i}
+                   - l^2(s_0) sum_{0<i<k} E_i . E_{k-i} - dl^2 sum_{i<k} E_i . E_{k-1-i},
+            Study: sum_{0<i<k} E_i . G_{k-i},      patch: 0,
+
+        so each order costs one product with ``H_x^{-1}`` (exact derivatives, no
+        extra evaluation of the system). With ``p`` = :attr:`order` coefficients
+        the prediction at ``sigma = s(t_new) - s_0`` is the ``[p-1/1]`` Pade
+        approximant of each coordinate (``y_0 + ... `` over ``1 + beta sigma``,
+        ``beta = -y_p / y_{p-1}``), which follows the growth of the path near a
+        branch point far better than the series (as in HomotopyContinuation.jl,
+        Timme 2021); where ``|beta sigma| >= 0.9`` (a pole in reach) the Taylor
+        polynomial of degree ``p`` is used instead. Error ``O(sigma^(p+1))`` either way.
+        """
+        p = self.order
+        m = x.shape[0]
+        g = self.gamma
+        s0, ds = gamma_arc(np.asarray(t, dtype=float), g)
+        apply, l2, dl = self._leg_operators(s0, paths)
+        Y = np.empty((p + 1, m, 8), dtype=complex)
+        Y[0] = x
+        E, G = Y[:, :, :4], Y[:, :, 4:]
+        # w_0 .. w_p; while y_k is unknown, w_k holds its known part dK E_{k-1}, so that the
+        # order-k coefficient of w . w without the H_x y_k term is one sum over all pairs.
+        Wk = np.empty((p + 1, m, 6, 4), dtype=complex)
+        Wk[0], b = apply(x)
+        negR = np.zeros((m, 8, 1), dtype=complex)
+        for k in range(1, p + 1):
+            Wk[k] = b
+            ww = np.einsum("imlc,imlc->ml", Wk[: k + 1], Wk[k::-1])
+            ee0 = np.einsum("imc,imc->m", E[:k], E[k - 1 :: -1])  # order k-1 of E . E
+            if k == 1:
+                negR[:, :6, 0] = dl * ee0[:, None] - ww
+            else:
+                ee1 = np.einsum("imc,imc->m", E[1:k], E[k - 1 : 0 : -1])  # order k of E . E without y_k
+                negR[:, :6, 0] = l2 * ee1[:, None] + dl * ee0[:, None] - ww
+                negR[:, 6, 0] = np.einsum("imc,imc->m", E[1:k], G[k - 1 : 0 : -1])
+                np.negative(negR[:, 6, 0], out=negR[:, 6, 0])
+            np.matmul(Hx_inv, negR, out=Y[k, :, :, None])
+            if k < p:
+                a_k, b = apply(Y[k])
+                Wk[k] += a_k
+        # Distance to the nearest singularity of the path (the radius of convergence of the
+        # series), from the growth of its coefficients: Domb-Sykes extrapolation of the ratio
+        # |y_k| / |y_(k-1)| (exact for poles and square-root branch points), at least that ratio.
+        nrm = np.sqrt(np.einsum("kmi,kmi->km", Y[p - 2 :].view(np.float64), Y[p - 2 :].view(np.float64)))
+        r1, r0 = nrm[2] / nrm[1], nrm[1] / nrm[0]
+        inv_rho = np.maximum(r1, p * r1 - (p - 1) * r0)
+        # NaN (vanishing coefficients: a constant path) or no positive estimate: no bound.
+        radius = np.where(inv_rho > 0, 1.0 / (inv_rho * np.abs(ds)), np.inf)
+
+        def extrapolate(t_new: FloatArray) -> ComplexArray:
+            """The ``[p-1/1]`` Pade approximant (or the Taylor polynomial) at ``t_new``."""
+            sigma = (g * t_new / (1.0 + (g - 1.0) * t_new) - s0)[:, None]
+            beta = -Y[p] / Y[p - 1]
+            bs = beta * sigma
+            A = Y[1:p] + beta * Y[: p - 1]  # numerator y_0 + sum_j (y_j + beta y_(j-1)) sigma^j, j < p
+            num = A[p - 2]
+            for j in range(p - 3, -1, -1):
+                num = num * sigma + A[j]
+            pade = (Y[0] + num * sigma) / (1.0 + bs)
+            use = np.abs(bs) < 0.9  # False for NaN
+            if np.all(use):
+                return pade
+            taylor = Y[p]
+            for k in range(p - 1, -1, -1):
+                taylor = taylor * sigma + Y[k]
+            return np.where(use, pade, taylor)
+
+        return radius, extrapolate
+
+    def values(self, x: ComplexArray, t: FloatArray, paths: NDArray[np.int64]) -> ComplexArray:
+        """``H`` only (``predictor.values`` of :func:`track_paths`), for chord Newton iterations."""
+        if self._instance is not None:
+            return self.evaluate(x, t, paths)[0]
+        m = x.shape[0]
+        g = self.gamma
+        s = g * t / (1.0 + (g - 1.0) * t)  # gamma_arc without its derivative
+        W = np.dot(x, self._WT)
+        w = (W[:, :24] + s[:, None] * W[:, 24:]).reshape(m, 6, 4)
+        E = x[:, :4]
+        H = np.empty((m, 8), dtype=complex)
+        l2 = self._l0[0] + s[:, None] * self._dl[0]
+        H[:, :6] = np.einsum("mlc,mlc->ml", w, w) - l2 * np.einsum("mc,mc->m", E, E)[:, None]
+        H[:, 6] = np.einsum("mc,mc->m", E, x[:, 4:])
+        H[:, 7] = E @ self._c[0] - 1.0
+        return H
+
+    def system(self, x: ComplexArray, t: FloatArray, paths: NDArray[np.int64]) -> tuple[ComplexArray, ComplexArray]:
+        """``H`` and ``H_x`` only (``predictor.system`` of :func:`track_paths`), cheaper than :meth:`evaluate`.
+
+        Every equation but the patch is a quadratic form, so ``H = H_x x / 2``
+        (Euler's identity), and the patch row gives ``H_7 = c . E - 1``.
+        """
+        if self._instance is not None:
+            H, Hx, _ = self.evaluate(x, t, paths)
+            return H, Hx
+        m = x.shape[0]
+        g = self.gamma
+        sc = (g * t / (1.0 + (g - 1.0) * t))[:, None]  # gamma_arc without its derivative
+        W = np.dot(x, self._WT)  # [K0 E + 2 G, dK E], (m, 48)
+        w = W[:, :24] + sc * W[:, 24:]
+        # [2 K0^T w - 2 l0^2 E, 2 dK^T w - 2 dl^2 E] from one product with [w, E].
+        L = np.dot(np.concatenate([w, x[:, :4]], axis=1), self._LT)
+        Hx = np.empty((m, 8, 8), dtype=complex)
+        np.add(L[:, :24].reshape(m, 6, 4), (sc * L[:, 24:]).reshape(m, 6, 4), out=Hx[:, :6, :4])
+        np.multiply(w.reshape(m, 6, 4), 4.0, out=Hx[:, :6, 4:])
+        Hx[:, 6, :4] = x[:, 4:]
+        Hx[:, 6, 4:] = x[:, :4]
+        Hx[:, 7] = self._patch_row
+        H = np.matmul(Hx, x[:, :, None])[:, :, 0] * self._half - self._unit7
+        return H, Hx
 
     def evaluate(
         self, x: ComplexArray, t: FloatArray, paths: NDArray[np.int64]
@@ -515,4 +697,4 @@ def track_between(
     line between them, traversed along the gamma arc (:func:`gamma_arc`).
     """
     hom = StudyHomotopy(start, target, patch, gamma)
-    return track_paths(hom.evaluate, np.asarray(x0, dtype=complex), options)
+    return track_paths(hom.evaluate, np.asarray(x0, dtype=complex), options, predictor=hom)
