@@ -65,19 +65,24 @@ def run(quick: bool = False) -> list[dict[str, str]]:
     def items(size):
         return ((robot, positions[part], rpys[part]) for part in chunks(n, size))
 
-    t0 = time.perf_counter()
-    list(SerialExecutor().map(evaluate, items(20_000)))
-    serial = n / (time.perf_counter() - t0)
-    # What parakin.parallel.executor_for(None) gives a sweep: one process per core (threads do not
-    # scale: the batched LAPACK calls keep the GIL). Includes starting the pool and pickling chunks.
-    t0 = time.perf_counter()
-    list(ProcessExecutor(default_workers()).map(evaluate, items(20_000)))
-    batched = n / (time.perf_counter() - t0)
-
+    # This machine's speed drifts (the CPU time of identical work varies by up to 1.7x between
+    # runs), so each rate is the best of three rounds, taken in turns so that the ratio compares
+    # like with like.
     n_loop = 2_000 if quick else 20_000
-    t0 = time.perf_counter()
-    per_pose_loop(robot.base_points, robot.platform_points, positions[:n_loop], rpys[:n_loop], robot.characteristic_length)
-    loop = n_loop / (time.perf_counter() - t0)
+    serial = batched = loop = 0.0
+    for _ in range(1 if quick else 3):
+        t0 = time.perf_counter()
+        list(SerialExecutor().map(evaluate, items(20_000)))
+        serial = max(serial, n / (time.perf_counter() - t0))
+        # What parakin.parallel.executor_for(None) gives a sweep: one process per core (threads do
+        # not scale: the batched LAPACK calls keep the GIL). Includes starting the pool and pickling.
+        t0 = time.perf_counter()
+        list(ProcessExecutor(default_workers()).map(evaluate, items(20_000)))
+        batched = max(batched, n / (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        per_pose_loop(robot.base_points, robot.platform_points, positions[:n_loop], rpys[:n_loop],
+                      robot.characteristic_length)
+        loop = max(loop, n_loop / (time.perf_counter() - t0))
 
     n_fk = 2_000 if quick else 100_000
     rng = np.random.default_rng(1)
@@ -90,15 +95,17 @@ def run(quick: bool = False) -> list[dict[str, str]]:
     assert fk.converged.all()
 
     n_single = 200 if quick else 2_000
-    t0 = time.perf_counter()
-    for k in range(n_single):
-        robot.forward_kinematics(joints[k])
-    latency = (time.perf_counter() - t0) / n_single * 1e6
+    latency = np.inf
+    for _ in range(1 if quick else 5):
+        t0 = time.perf_counter()
+        for k in range(n_single):
+            robot.forward_kinematics(joints[k])
+        latency = min(latency, (time.perf_counter() - t0) / n_single * 1e6)
 
     return [
         {
             "benchmark": f"hexapod IK + Jacobian + 1/cond, {n:.0e} poses (batched, {default_workers()} processes)",
-            "parakin": f"{batched:.3g} poses/s",
+            "parakin": f"{batched:.3g} poses/s (best of 3)",
             "baseline": f"{loop:.3g} poses/s (per-pose Python loop, {n_loop} poses)",
             "ratio": f"{batched / loop:.0f}x",
             "target": ">= 100x and >= 2e5 poses/s",
@@ -122,7 +129,7 @@ def run(quick: bool = False) -> list[dict[str, str]]:
         },
         {
             "benchmark": "hexapod FK, single pose latency",
-            "parakin": f"{latency:.0f} us/pose",
+            "parakin": f"{latency:.0f} us/pose (mean over {n_single} poses, best of 5 rounds)",
             "baseline": "-",
             "ratio": "-",
             "target": "< 200 us",

@@ -239,7 +239,21 @@ def rpy_to_matrix(rpy: ArrayLike) -> FloatArray:
     True
     """
     rpy = _vectors(rpy, "rpy", 3)
-    return rot_z(rpy[..., 2]) @ rot_y(rpy[..., 1]) @ rot_x(rpy[..., 0])
+    c, s = np.cos(rpy), np.sin(rpy)
+    cr, cp, cy = c[..., 0], c[..., 1], c[..., 2]
+    sr, sp, sy = s[..., 0], s[..., 1], s[..., 2]
+    # The product Rz Ry Rx written out (one array instead of two batched 3x3 products).
+    out = np.empty(rpy.shape[:-1] + (3, 3))
+    out[..., 0, 0] = cy * cp
+    out[..., 0, 1] = cy * sp * sr - sy * cr
+    out[..., 0, 2] = cy * sp * cr + sy * sr
+    out[..., 1, 0] = sy * cp
+    out[..., 1, 1] = sy * sp * sr + cy * cr
+    out[..., 1, 2] = sy * sp * cr - cy * sr
+    out[..., 2, 0] = -sp
+    out[..., 2, 1] = cp * sr
+    out[..., 2, 2] = cp * cr
+    return out
 
 
 def matrix_to_rpy(R: ArrayLike, gimbal_tol: float = _GIMBAL_TOL) -> FloatArray:
