@@ -47,6 +47,28 @@ def load(path: Path):
     return module
 
 
+def calibration_ms() -> float:
+    """Best of 5 timings (ms) of a fixed mixed workload: a Python float loop and batched 6x6 LAPACK.
+
+    This machine's speed drifts (the CPU time of identical work has varied by 1.7x between
+    minutes), so every section states the calibration measured before and after it: compare
+    sections and runs through it (lower is a faster machine state).
+    """
+    import numpy as np
+
+    a = np.random.default_rng(0).normal(size=(2000, 6, 6))
+    gram = a @ np.swapaxes(a, -1, -2)
+    best = float("inf")
+    for _ in range(5):
+        t0 = time.perf_counter()
+        x = 0.0
+        for k in range(100_000):
+            x += k * 1e-9
+        np.linalg.eigvalsh(gram)
+        best = min(best, time.perf_counter() - t0)
+    return 1e3 * best
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--output", type=Path, default=HERE / "results.md")
@@ -61,13 +83,16 @@ def main(argv: list[str] | None = None) -> int:
         "# parakin benchmarks",
         "",
         f"parakin {__version__}, {datetime.now(timezone.utc).isoformat(timespec='seconds')}, {machine()}.",
-        "Each section is one module, measured side by side in one run (`make bench`).",
+        "Each section is one module, measured side by side in one run (`make bench`). The calibration of"
+        " each section (a fixed workload, see `calibration_ms` in benchmarks/run.py) shows the machine's"
+        " speed at the time: it drifts by up to 1.7x, so compare runs through it.",
         "",
     ]
     failures = 0
     for path in sorted(HERE.glob("bench_*.py")):
         if args.only and path.stem != f"bench_{args.only}":
             continue
+        before = calibration_ms()
         t0 = time.perf_counter()
         try:
             rows = load(path).run(quick=args.quick)
@@ -77,7 +102,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{path.stem}: FAILED {exc}", file=sys.stderr)
             continue
         elapsed = time.perf_counter() - t0
-        lines += [f"## {path.stem} ({elapsed:.1f} s)", "", "| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
+        after = calibration_ms()
+        lines += [f"## {path.stem} ({elapsed:.1f} s; calibration {before:.1f} ms before, {after:.1f} ms after)", "", "| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
         for row in rows:
             lines.append("| " + " | ".join(str(row.get(c, "-")) for c in COLUMNS) + " |")
         lines.append("")
