@@ -221,6 +221,7 @@ def singularity_command(
 from parakin.cli import controllability as _controllability  # noqa: E402,F401  (registers `controllability`)
 from parakin.cli import dynamics as _dynamics  # noqa: E402,F401  (registers `cycle`)
 from parakin.cli import examples as _examples  # noqa: E402,F401  (registers `examples`)
+from parakin.cli import maneuver as _maneuver  # noqa: E402,F401  (registers `maneuver`)
 from parakin.cli import plan as _plan  # noqa: E402,F401  (registers `plan`)
 from parakin.cli import report as _report  # noqa: E402,F401  (registers `report`)
 from parakin.cli import rigidity as _rigidity  # noqa: E402,F401  (registers `rigidity`)
