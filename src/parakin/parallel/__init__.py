@@ -1,22 +1,20 @@
-"""One executor interface for batched work: serial, local threads or processes, or a Dask cluster.
+"""One executor interface for batched work: serial, local processes, or a Dask cluster.
 
-numpy's element-wise kernels and its LAPACK-backed batched linear algebra
-release the GIL, so chunks of a large batch run concurrently in threads without
-the cost of pickling arrays to processes (:class:`ThreadExecutor`). Work made of
-many small numpy calls keeps the GIL and needs processes
-(:class:`ProcessExecutor`) or the workers of a Dask cluster
+Measured on 2 cores (the hexapod IK + Jacobian + 1/cond sweep): threads gave
+1.0-1.1x over serial, because the batched 6x6 LAPACK calls and the many small
+numpy calls keep the GIL, while processes gave 1.6-1.9x; so parallel work runs
+on processes (:class:`ProcessExecutor`) or on the workers of a Dask cluster
 (:class:`~parakin.parallel.cluster.DaskExecutor`, optional dependency
-``parakin[dask]``, imported only when used). Every executor yields results in
-input order, one at a time, so callers can report progress.
-Executors are passed explicitly (no global backend): e.g. ``parakin roadmap
---scheduler`` hands a :class:`DaskExecutor` to
+``parakin[dask]``, imported only when used). Functions and items must pickle.
+Every executor yields results in input order, one at a time, so callers can
+report progress. Executors are passed explicitly (no global backend): e.g.
+``parakin roadmap --scheduler`` hands a :class:`DaskExecutor` to
 :func:`parakin.planning.brrps_cli.roadmap_payload`.
 """
-
 from __future__ import annotations
 
 import os
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
 from typing import Any, Callable, Iterable, Iterator, Protocol, TypeVar
 
 from parakin.parallel.cluster import LOCAL, DaskExecutor, dask_executor
@@ -25,7 +23,7 @@ T = TypeVar("T")
 R = TypeVar("R")
 
 __all__ = [
-    "LOCAL", "DaskExecutor", "Executor", "ProcessExecutor", "SerialExecutor", "ThreadExecutor", "chunks",
+    "LOCAL", "DaskExecutor", "Executor", "ProcessExecutor", "SerialExecutor", "chunks",
     "dask_executor", "default_workers", "executor_for",
 ]
 
@@ -41,21 +39,6 @@ class SerialExecutor:
 
     def map(self, func: Callable[[T], R], items: Iterable[T]) -> Iterator[R]:
         return (func(item) for item in items)
-
-
-class ThreadExecutor:
-    """Runs items on ``workers`` threads (default: the number of cores)."""
-
-    def __init__(self, workers: int | None = None):
-        self.workers = workers or default_workers()
-
-    def map(self, func: Callable[[T], R], items: Iterable[T]) -> Iterator[R]:
-        pool = ThreadPoolExecutor(max_workers=self.workers)
-        try:
-            # list() would wait for everything; yielding lets callers report progress.
-            yield from pool.map(func, items)
-        finally:
-            pool.shutdown(wait=True)
 
 
 class ProcessExecutor:
@@ -85,10 +68,7 @@ def default_workers() -> int:
 def executor_for(workers: int | None) -> Executor:
     """Serial for ``workers == 1``, processes otherwise (``None`` = all cores).
 
-    Processes, not threads: measured on the hexapod sweep (IK + Jacobian + 1/cond,
-    2 cores), threads gave 1.0-1.1x and processes 1.6x over serial; the batched
-    6x6 LAPACK calls and the many small numpy calls keep the GIL. The function
-    and the items must pickle.
+    Processes, not threads (module docstring). The function and the items must pickle.
     """
     if workers == 1:
         return SerialExecutor()

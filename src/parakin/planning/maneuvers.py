@@ -78,24 +78,24 @@ def via_pose(
     scale = robot.characteristic_length
     failed = ~(err <= tol * scale)
     if failed.any():
-        p0, r0, ang = position[failed], rotation[failed], angles[failed]
+        # The four tilted seeds of every failed entry, solved as one batch (seed axis first).
         s0 = Pose(np.broadcast_to(start.position, shape + (3,))[failed],
                   np.broadcast_to(start.rotation, shape + (3, 3))[failed])
-        best_p, best_r, best_e = p0, r0, err[failed]
-        best_d = np.full(len(p0), np.inf)
-        for axis in (0, 1):
-            for sign in (1.0, -1.0):
-                tilt = np.zeros(3)
-                tilt[axis] = sign * VIA_TILT
-                seed_r = so3_exp(tilt) @ s0.rotation
-                p, r, e = _via_newton(robot, s0.position.copy(), seed_r, legs, ang, tol, max_iter)
-                d = _pose_distance_h(Pose(p, r), s0, scale)
-                better = (e <= tol * scale) & (d < best_d)
-                best_p = np.where(better[:, None], p, best_p)
-                best_r = np.where(better[:, None, None], r, best_r)
-                best_e = np.where(better, e, best_e)
-                best_d = np.where(better, d, best_d)
-        position[failed], rotation[failed], err[failed] = best_p, best_r, best_e
+        tilts = VIA_TILT * np.array([[1.0, 0, 0], [-1.0, 0, 0], [0, 1.0, 0], [0, -1.0, 0]])
+        seed_r = so3_exp(tilts)[:, None] @ s0.rotation
+        seed_p = np.broadcast_to(s0.position, (4,) + s0.position.shape).copy()
+        ang = np.broadcast_to(angles[failed], (4,) + angles[failed].shape)
+        p, r, e = _via_newton(robot, seed_p, seed_r, legs, ang, tol, max_iter)
+        d = np.where(e <= tol * scale, _pose_distance_h(Pose(p, r), s0, scale), np.inf)
+        best = np.argmin(d, axis=0)
+        found = np.isfinite(np.take_along_axis(d, best[None], axis=0)[0])
+        cols = np.arange(best.size)
+        idx = np.flatnonzero(failed.reshape(-1))[found]
+        flat_p, flat_r, flat_e = position.reshape(-1, 3).copy(), rotation.reshape(-1, 3, 3).copy(), err.reshape(-1).copy()
+        flat_p[idx] = p[best, cols][found]
+        flat_r[idx] = r[best, cols][found]
+        flat_e[idx] = e[best, cols][found]
+        position, rotation, err = flat_p.reshape(shape + (3,)), flat_r.reshape(shape + (3, 3)), flat_e.reshape(shape)
     return Pose(position, rotation), err <= tol * scale, err
 
 

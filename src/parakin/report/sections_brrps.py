@@ -46,10 +46,9 @@ def execution_scene(robot: Any, run: Any, frames: int = ANIMATION_FRAMES) -> tup
     idx = np.unique(np.linspace(0, len(run.motion) - 1, frames).round().astype(int))
     base = np.asarray(robot.base_points, float)
     ring = np.stack([base, np.roll(base, -1, axis=0)], axis=1)
+    worlds = robot.legs(Pose(run.poses.position[idx], run.poses.rotation[idx]))[3]  # (frames, n, 3)
     out = []
-    for k in idx:
-        pose = Pose(run.poses.position[k], run.poses.rotation[k])
-        world = robot.legs(pose)[3]
+    for k, world in zip(idx, worlds):
         locked = [i - 1 for i in run.steps[int(run.motion[k])]["locked"]]
         free = [i for i in range(n) if i not in locked]
         legs = np.stack([base, world], axis=1)

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from parakin.geometry import quat_conjugate
-from parakin.geometry.rotations import quat_to_matrix
+from parakin.geometry.rotations import quat_to_matrix, rotate_points
 from parakin.report.figures import line_figure, scene_figure
 from parakin.report.sections import register_section
 
@@ -47,7 +47,7 @@ def orientation_scene(robot: Any, plan: Any, frames: int = ANIMATION_FRAMES) -> 
     q = plan.quaternion[idx]
     R = quat_to_matrix(q)  # (n, 3, 3)
     L = float(robot.characteristic_length or 1.0)
-    b = np.einsum("nij,kj->nki", R, robot.platform_points)  # (n, 2, 3)
+    b = rotate_points(R, robot.platform_points)  # (n, 2, 3)
     a = np.broadcast_to(robot.base_points, b.shape)
     zero = np.zeros(3)
     out = []

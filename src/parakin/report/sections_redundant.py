@@ -29,13 +29,8 @@ def _example(architecture: str) -> tuple[str, str, Any, list[dict[str, Any]], st
     from parakin.robots import redundant as R
 
     if architecture == "redundant-planar-ternary":
-        printed, exact = R.example_a_points(), R.example_a_exact_points()
-        fractions = np.linspace(1.0, 0.0, 41)
-        steps = []
-        for s in fractions:
-            pts = dict(exact)
-            pts["p7"] = exact["p7"] + s * (printed["p7"] - exact["p7"])
-            steps.append(R.singularity_report(architecture, pts))
+        fractions, path = R.example_a_path(41)
+        steps = [R.singularity_report(architecture, p) for p in path]
         return ("Seed 003 Ex. A: a false positive of 1/kappa(J)", "fraction of the P7 rounding left", fractions, steps,
                 "P7 moves from its printed (rounded) position to the exact Fig. 6 configuration: 1/kappa(J) tends "
                 "to 0 while the rigidity matrix stays full rank (not a singularity of the mechanism).",

@@ -45,7 +45,7 @@ from pydantic import Field, model_validator
 
 from parakin.geometry.lines import segment_segment_distance
 from parakin.geometry.pose import Pose, TaskSpace
-from parakin.geometry.rotations import so3_exp
+from parakin.geometry.rotations import rotate_points, so3_exp
 from parakin.model import registry
 from parakin.model.poses import parse_pose
 from parakin.model.schema import JointLimits, Point3, PoseSpec, RobotFile, Stroke, StrictModel, angle_or_inf
@@ -255,7 +255,7 @@ class NBRRPS:
         """Cone angles of each leg at its base U joint and its platform S joint, (..., n) each."""
         _, unit, _, _ = self.legs(pose)
         base = angle_between(unit, np.broadcast_to(self.base_axes, unit.shape))
-        platform_axes = np.einsum("...jk,nk->...nj", pose.rotation, self.platform_axes)
+        platform_axes = rotate_points(pose.rotation, self.platform_axes)
         return base, angle_between(unit, platform_axes)
 
     def leg_distances(self, pose: Pose) -> FloatArray:

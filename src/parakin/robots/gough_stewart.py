@@ -209,55 +209,11 @@ class GoughStewart(SPSLegRobot):
         ik``), a complex one ``pose_imag`` (imaginary parts) and ``imag_norm``.
         ``ok`` is ``complete``.
         """
+        from parakin.solvers.allsolutions import solutions_payload
+
         sol = self.forward_kinematics_all(joints)
-        real_idx = np.flatnonzero(sol.real)
-        limits: dict[str, NDArray[np.bool_]] = {}
-        if real_idx.size:
-            poses = Pose.from_quaternion(sol.position[real_idx], sol.quaternion[real_idx])
-            limits = self.limit_checks(poses)
-        row_of = {int(i): k for k, i in enumerate(real_idx)}
-        out = []
-        for i in range(sol.count):
-            item: dict[str, Any] = {"real": bool(sol.real[i])}
-            if sol.real[i]:
-                item["pose"] = Pose.from_quaternion(sol.position[i], sol.quaternion[i]).to_json()
-            else:
-                item["pose"] = {"position": sol.position[i].tolist(), "quaternion": sol.quaternion[i].tolist()}
-                item["pose_imag"] = {
-                    "position": sol.position_imag[i].tolist(),
-                    "quaternion": sol.quaternion_imag[i].tolist(),
-                }
-                item["imag_norm"] = float(sol.imag_norm[i])
-            item["residual"] = float(sol.residual[i])
-            item["condition"] = float(sol.condition[i])
-            item["certified"] = bool(sol.certified[i])
-            if sol.real[i]:
-                item["limits"] = {k: bool(v[row_of[i]]) for k, v in limits.items()}
-            out.append(item)
-        if sol.complete:
-            status = "ok"
-        else:
-            status = (
-                f"incomplete: {sol.count} of the {sol.generic_count} solutions of a generic {sol.family} "
-                f"platform found and verified ({sol.paths_failed} paths failed"
-            )
-            if sol.paths_at_infinity:
-                status += f", {sol.paths_at_infinity} of them diverged to infinity: a non-generic geometry"
-            status += ")"
-        payload = {
-            "status": status,
-            "joints": np.asarray(joints, dtype=float).tolist(),
-            "family": sol.family,
-            "generic_count": sol.generic_count,
-            "count": sol.count,
-            "real_count": sol.real_count,
-            "solutions": out,
-            "complete": bool(sol.complete),
-            "paths_failed": int(sol.paths_failed),
-            "paths_at_infinity": int(sol.paths_at_infinity),
-            "passes": int(sol.passes),
-        }
-        return payload, bool(sol.complete)
+        return solutions_payload(sol, joints, self.limit_checks, f"{sol.family} platform", sol.family,
+                                 sol.generic_count)
 
 
 def _newton_single(

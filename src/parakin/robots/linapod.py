@@ -44,6 +44,7 @@ from pydantic import Field, model_validator
 
 from parakin.geometry.lines import plucker_from_points
 from parakin.geometry.pose import Pose, TaskSpace
+from parakin.geometry.rotations import rotate_points
 from parakin.model import registry
 from parakin.model.poses import parse_pose
 from parakin.model.schema import Point3, PoseSpec, RobotFile, StrictModel, points_array
@@ -384,7 +385,7 @@ class Linapod:
         characteristic length, so the rank test does not depend on units.
         """
         u_centres = self.universal_joint_centres(state)
-        s_centres = np.einsum("...jk,nk->...nj", pose.rotation, self.platform_points) + pose.position[..., None, :]
+        s_centres = rotate_points(pose.rotation, self.platform_points) + pose.position[..., None, :]
         lines = plucker_from_points(u_centres - pose.position[..., None, :], s_centres - pose.position[..., None, :])
         return np.concatenate([lines[..., :3], lines[..., 3:] / self.characteristic_length], axis=-1)
 
@@ -400,7 +401,7 @@ class Linapod:
     def leg_length_residual(self, state: HousingState, pose: Pose) -> FloatArray:
         """``|S_i - U_i| - l_i`` per leg, shape (..., 6)."""
         u_centres = self.universal_joint_centres(state)
-        s_centres = np.einsum("...jk,nk->...nj", pose.rotation, self.platform_points) + pose.position[..., None, :]
+        s_centres = rotate_points(pose.rotation, self.platform_points) + pose.position[..., None, :]
         return np.linalg.norm(s_centres - u_centres, axis=-1) - self.leg_lengths
 
     def forward_kinematics(

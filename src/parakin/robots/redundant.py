@@ -442,6 +442,25 @@ def _example_b_end_parameter() -> float:
     return float((-b - np.sqrt(b * b - 4.0 * a * c)) / (2.0 * a))
 
 
+def example_a_path(n_steps: int = 41) -> tuple[NDArray[np.float64], list[dict[str, NDArray[np.float64]]]]:
+    """Seed 003 sec. V-A: from the printed (rounded) points to the exact false positive.
+
+    Only P7 moves, linearly from its printed position (fraction 1 of the rounding
+    left) to that of :func:`example_a_exact_points` (fraction 0); the other points
+    are the exact ones. Returns the fractions and the point dicts.
+    """
+    if n_steps < 2:
+        raise ValueError(f"n_steps: expected at least 2, got {n_steps}")
+    printed, exact = example_a_points(), example_a_exact_points()
+    fractions = np.linspace(1.0, 0.0, n_steps)
+    path = []
+    for s in fractions:
+        pts = dict(exact)
+        pts["p7"] = exact["p7"] + s * (printed["p7"] - exact["p7"])
+        path.append(pts)
+    return fractions, path
+
+
 def example_b_path(n_steps: int = 101) -> list[dict[str, NDArray[np.float64]]]:
     """Seed 003 sec. V-B: the spatial robot's linear trajectory into a singularity.
 

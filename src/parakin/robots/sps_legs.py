@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from parakin.geometry.lines import segment_segment_distance
 from parakin.geometry.pose import Pose
+from parakin.geometry.rotations import rotate_points
 from parakin.robots.protocols import InverseKinematics, RobotKind, describe_header
 
 FloatArray = NDArray[np.float64]
@@ -39,7 +40,7 @@ def leg_geometry(
     -------
     lengths (..., n), unit (..., n, 3), rotated (..., n, 3) = R b_i, world (..., n, 3) = p + R b_i.
     """
-    rotated = platform_points @ np.swapaxes(rotation, -1, -2)  # rows R b_i (matmul: 4x faster than einsum)
+    rotated = rotate_points(rotation, platform_points)
     world = rotated + position[..., None, :]
     legs = world - base_points
     lengths = np.sqrt(np.einsum("...k,...k->...", legs, legs))
@@ -127,7 +128,7 @@ class SPSLegRobot:
         ik = ik or self.inverse_kinematics(pose)
         unit = ik.details["unit"]
         base = angle_between(unit, np.broadcast_to(self.base_axes, unit.shape))
-        platform_axes_world = np.einsum("...jk,nk->...nj", pose.rotation, self.platform_axes)
+        platform_axes_world = rotate_points(pose.rotation, self.platform_axes)
         platform = angle_between(unit, platform_axes_world)
         return base, platform
 

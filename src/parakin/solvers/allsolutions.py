@@ -61,6 +61,56 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 BoolArray = NDArray[np.bool_]
 
+def solutions_payload(sol: Any, joints: ArrayLike, limit_checks: Any, what: str, family: str, generic_count: int,
+                      extra: dict[str, Any] | None = None) -> tuple[dict[str, Any], bool]:
+    """The ``parakin fk --all`` payload of a solution set (keys of docs/fk_all.md), and whether it is complete.
+
+    Shared by the Gough-Stewart families and the 2RS-2US modes. ``sol`` has the
+    fields of :class:`AllSolutions`; ``limit_checks(poses)`` gives the robot's
+    limit masks for the real solutions; ``what`` names the structure in the
+    status (``"6-6 platform"``); ``extra`` keys follow ``family``. Each solution:
+    ``real``, ``pose`` (of a complex one: the real parts), ``pose_imag`` and
+    ``imag_norm`` (complex), ``residual``, ``condition`` (``None`` if infinite),
+    ``certified``, ``limits`` (real).
+    """
+    from parakin.geometry.pose import Pose
+
+    real_idx = np.flatnonzero(sol.real)
+    limits: dict[str, NDArray[np.bool_]] = {}
+    if real_idx.size:
+        limits = limit_checks(Pose.from_quaternion(sol.position[real_idx], sol.quaternion[real_idx]))
+    row_of = {int(i): k for k, i in enumerate(real_idx)}
+    out = []
+    for i in range(sol.count):
+        item: dict[str, Any] = {"real": bool(sol.real[i])}
+        if sol.real[i]:
+            item["pose"] = Pose.from_quaternion(sol.position[i], sol.quaternion[i]).to_json()
+        else:
+            item["pose"] = {"position": sol.position[i].tolist(), "quaternion": sol.quaternion[i].tolist()}
+            item["pose_imag"] = {"position": sol.position_imag[i].tolist(),
+                                 "quaternion": sol.quaternion_imag[i].tolist()}
+            item["imag_norm"] = float(sol.imag_norm[i])
+        item["residual"] = float(sol.residual[i])
+        item["condition"] = float(sol.condition[i]) if np.isfinite(sol.condition[i]) else None
+        item["certified"] = bool(sol.certified[i])
+        if sol.real[i]:
+            item["limits"] = {k: bool(np.asarray(v)[row_of[i]]) for k, v in limits.items()}
+        out.append(item)
+    if sol.complete:
+        status = "ok"
+    else:
+        status = (f"incomplete: {sol.count} of the {generic_count} solutions of a generic {what} "
+                  f"found and verified ({sol.paths_failed} paths failed")
+        if sol.paths_at_infinity:
+            status += f", {sol.paths_at_infinity} of them diverged to infinity: a non-generic geometry"
+        status += ")"
+    payload = {"status": status, "joints": np.asarray(joints, dtype=float).tolist(), "family": family,
+               **(extra or {}), "generic_count": generic_count, "count": sol.count, "real_count": sol.real_count,
+               "solutions": out, "complete": bool(sol.complete), "paths_failed": int(sol.paths_failed),
+               "paths_at_infinity": int(sol.paths_at_infinity), "passes": int(sol.passes)}
+    return payload, bool(sol.complete)
+
+
 #: Smale's constant: ``alpha < ALPHA0`` certifies an approximate zero.
 ALPHA0 = (13.0 - 3.0 * np.sqrt(17.0)) / 4.0
 

@@ -50,6 +50,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from parakin.fileio import atomic_path
+from parakin.geometry.rotations import rotate_points
 from parakin.model.errors import InputError
 from parakin.solvers.homotopy import (
     REGULAR,
@@ -138,7 +139,7 @@ def closure_residual(
     first-order equivalents ``|v_i . v_i - l_i^2| / (2 l_i)``.
     """
     R = quat_matrix(np.asarray(quaternion))
-    v = np.asarray(position)[..., None, :] + np.einsum("...ij,kj->...ki", R, np.asarray(platform_points)) - np.asarray(
+    v = np.asarray(position)[..., None, :] + rotate_points(R, platform_points) - np.asarray(
         base_points
     )
     ell = np.asarray(leg_lengths, dtype=float)
@@ -161,7 +162,7 @@ def closure_condition(position: ArrayLike, quaternion: ArrayLike, base_points: A
     Complex poses use the bilinear normalisation ``g = v / sqrt(v . v)``.
     """
     R = quat_matrix(np.asarray(quaternion))
-    Rb = np.einsum("...ij,kj->...ki", R, np.asarray(platform_points))
+    Rb = rotate_points(R, platform_points)
     v = np.asarray(position)[..., None, :] + Rb - np.asarray(base_points)
     g = v / np.sqrt(np.sum(v * v, axis=-1, keepdims=True))
     w = np.broadcast_to(np.asarray(normals), v.shape[:-2] + (2, 3)).astype(v.dtype)
@@ -613,55 +614,13 @@ def two_rs_two_us_report(mode: Any, joints: ArrayLike, **kwargs: Any) -> tuple[d
     ``complete``, ``paths_failed``, ``paths_at_infinity``, ``passes``.
     ``ok`` is ``complete``. Other keyword arguments go to :func:`two_rs_two_us_all`.
     """
-    from parakin.geometry.pose import Pose
+    from parakin.solvers.allsolutions import solutions_payload
 
     a, w, b, order = mode_geometry(mode)
     q = np.asarray(joints, dtype=float)
     if q.shape != (4,):
         raise InputError(f"joints must be 4 leg lengths, got shape {q.shape}")
     sol = two_rs_two_us_all(a, w, b, q[list(order)], **kwargs)
-    real_idx = np.flatnonzero(sol.real)
-    limits: dict[str, NDArray[np.bool_]] = {}
-    if real_idx.size:
-        limits = mode.limit_checks(Pose.from_quaternion(sol.position[real_idx], sol.quaternion[real_idx]))
-    row_of = {int(i): k for k, i in enumerate(real_idx)}
-    out = []
-    for i in range(sol.count):
-        item: dict[str, Any] = {"real": bool(sol.real[i])}
-        if sol.real[i]:
-            item["pose"] = Pose.from_quaternion(sol.position[i], sol.quaternion[i]).to_json()
-        else:
-            item["pose"] = {"position": sol.position[i].tolist(), "quaternion": sol.quaternion[i].tolist()}
-            item["pose_imag"] = {"position": sol.position_imag[i].tolist(),
-                                 "quaternion": sol.quaternion_imag[i].tolist()}
-            item["imag_norm"] = float(sol.imag_norm[i])
-        item["residual"] = float(sol.residual[i])
-        item["condition"] = float(sol.condition[i]) if np.isfinite(sol.condition[i]) else None
-        item["certified"] = bool(sol.certified[i])
-        if sol.real[i]:
-            item["limits"] = {k: bool(np.asarray(v)[row_of[i]]) for k, v in limits.items()}
-        out.append(item)
-    if sol.complete:
-        status = "ok"
-    else:
-        status = (f"incomplete: {sol.count} of the {GENERIC_COUNT} solutions of a generic 2RS-2US structure "
-                  f"found and verified ({sol.paths_failed} paths failed")
-        if sol.paths_at_infinity:
-            status += f", {sol.paths_at_infinity} of them diverged to infinity: a non-generic geometry"
-        status += ")"
-    payload = {
-        "status": status,
-        "joints": q.tolist(),
-        "family": FAMILY,
-        "locked": [i + 1 for i in mode.locked],
-        "locked_angles": np.asarray(mode.locked_angles, dtype=float).tolist(),
-        "generic_count": GENERIC_COUNT,
-        "count": sol.count,
-        "real_count": sol.real_count,
-        "solutions": out,
-        "complete": bool(sol.complete),
-        "paths_failed": int(sol.paths_failed),
-        "paths_at_infinity": int(sol.paths_at_infinity),
-        "passes": int(sol.passes),
-    }
-    return payload, bool(sol.complete)
+    extra = {"locked": [i + 1 for i in mode.locked],
+             "locked_angles": np.asarray(mode.locked_angles, dtype=float).tolist()}
+    return solutions_payload(sol, q, mode.limit_checks, "2RS-2US structure", FAMILY, GENERIC_COUNT, extra)

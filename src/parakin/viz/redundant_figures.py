@@ -102,13 +102,8 @@ def write_seed003_figures(directory: str | Path, *, examples: str = "ABC", n_ste
     if bad:
         raise ValueError(f"examples: expected letters from 'ABC', got {examples!r}")
     if "A" in examples:
-        printed, exact = R.example_a_points(), R.example_a_exact_points()
-        fractions = np.linspace(1.0, 0.0, 41)
-        steps = []
-        for s in fractions:
-            pts = dict(exact)
-            pts["p7"] = exact["p7"] + s * (printed["p7"] - exact["p7"])
-            steps.append(R.singularity_report("redundant-planar-ternary", pts))
+        fractions, path = R.example_a_path(41)
+        steps = [R.singularity_report("redundant-planar-ternary", p) for p in path]
         written["A"] = plot_singularity_path(
             steps, out_dir / "seed003-A-false-positive.png", x=fractions,
             xlabel="fraction of the P7 rounding left (0 = exact Fig. 6 configuration)",
